@@ -1,0 +1,93 @@
+cmake_minimum_required(VERSION 3.22)
+project(csgrt VERSION 0.1.0 DESCRIPTION "CSG-focused solid-modeling ray tracer" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CSGRT_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(CSGRT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(CSGRT_BUILD_RENDER "Build the renderer and the csgrt command" ON)
+option(CSGRT_BUILD_REFERENCE "Build the CGAL Nef reference (csg/reference, slow to compile)" ON)
+option(CSGRT_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" OFF)
+option(CSGRT_BUILD_EXAMPLES "Build the C++ API examples" ON)
+set(CSGRT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# --- Build settings shared by every target: warnings and floating-point semantics -------------
+add_library(csgrt_warnings INTERFACE)
+target_compile_options(csgrt_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+                       -Wnon-virtual-dtor -Werror=switch -Werror=return-type)
+# gcc 12 reports a false -Wrestrict inside std::string concatenation at -O3 (GCC PR 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(csgrt_warnings INTERFACE -Wno-restrict)
+endif()
+if(CSGRT_WERROR)
+  target_compile_options(csgrt_warnings INTERFACE -Werror)
+endif()
+
+add_library(csgrt_fp INTERFACE)
+# gcc contracts a*b+c into FMA when the target has it; the geometry code relies on exact
+# antisymmetries (watertight edge functions) that contraction breaks.
+target_compile_options(csgrt_fp INTERFACE -ffp-contract=off)
+
+if(CSGRT_SANITIZE)
+  add_compile_options(-fsanitize=${CSGRT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${CSGRT_SANITIZE})
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# --- The core library: spans, the CSG tree, primitives ----------------------------------------
+file(GLOB CSGRT_CORE_SOURCES CONFIGURE_DEPENDS csg/*.cpp primitives/*.cpp)
+file(GLOB CSGRT_CORE_HEADERS CONFIGURE_DEPENDS csg/*.h primitives/*.h)
+add_library(csgrt_core STATIC ${CSGRT_CORE_SOURCES})
+add_library(csgrt::core ALIAS csgrt_core)
+set_target_properties(csgrt_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
+target_include_directories(csgrt_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/csgrt>)
+target_link_libraries(csgrt_core PUBLIC Eigen3::Eigen csgrt_fp
+                      PRIVATE $<BUILD_INTERFACE:csgrt_warnings>)
+
+# --- The CGAL reference (the only code that includes CGAL) ------------------------------------
+if(CSGRT_BUILD_REFERENCE AND EXISTS ${PROJECT_SOURCE_DIR}/csg/reference/CMakeLists.txt)
+  add_subdirectory(csg/reference)
+endif()
+
+# --- The renderer and the command --------------------------------------------------------------
+if(CSGRT_BUILD_RENDER AND EXISTS ${PROJECT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()
+
+if(CSGRT_BUILD_EXAMPLES AND EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
+  add_subdirectory(examples)
+endif()
+
+if(CSGRT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# --- Install: headers, the library and a CMake package (find_package(csgrt)) ------------------
+install(TARGETS csgrt_core csgrt_fp EXPORT csgrtTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/csgrt)
+foreach(h ${CSGRT_CORE_HEADERS})
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${h})
+  get_filename_component(dir ${rel} DIRECTORY)
+  install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/csgrt/${dir})
+endforeach()
+install(EXPORT csgrtTargets NAMESPACE csgrt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/csgrt)
+configure_package_config_file(cmake/csgrtConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/csgrtConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/csgrt)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/csgrtConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/csgrtConfig.cmake ${PROJECT_BINARY_DIR}/csgrtConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/csgrt)

@@ -1,0 +1,58 @@
+// The CSG tree as users build it: primitives, n-ary operators, transforms and materials.
+// A Node tree is compiled into a CsgTree (csg/tree.h) for ray evaluation.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "csg/math.h"
+#include "primitives/primitive.h"
+
+namespace csgrt {
+
+enum class NodeKind { kPrimitive, kUnion, kIntersection, kDifference };
+const char* ToString(NodeKind k);
+
+inline constexpr int kNoMaterial = -1;
+
+struct Node {
+  NodeKind kind = NodeKind::kUnion;
+  std::shared_ptr<const Primitive> primitive;   // kPrimitive only
+  std::vector<std::unique_ptr<Node>> children;  // operators only; difference = first minus rest
+  Transform transform;                          // worldFromObject relative to the parent
+  int material = kNoMaterial;  // index into the scene's materials; the nearest one wins
+  // Difference only: the surfaces its subtrahends cut take the minuend's material instead of
+  // the cutter's (the default is the cutter's, as in POV-Ray).
+  bool cutsTakeMinuendMaterial = false;
+  // Where the node came from (e.g. "scene.json:12:5"), for error messages; may be empty.
+  std::string origin;
+
+  Node() = default;
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+  // Destroys deep trees without recursion (a 10^5-deep chain must not overflow the stack).
+  ~Node();
+
+  std::unique_ptr<Node> Clone() const;
+};
+
+using NodePtr = std::unique_ptr<Node>;
+
+// Builders. They take ownership of children.
+NodePtr MakePrimitive(std::shared_ptr<const Primitive> p, int material = kNoMaterial);
+NodePtr MakeOperator(NodeKind kind, std::vector<NodePtr> children);
+NodePtr MakeUnion(std::vector<NodePtr> children);
+NodePtr MakeIntersection(std::vector<NodePtr> children);
+NodePtr MakeDifference(std::vector<NodePtr> children);
+// Nodes(a, b, c): a vector of children (unique_ptrs cannot come from an initializer list).
+template <class... T>
+std::vector<NodePtr> Nodes(T&&... n) {
+  std::vector<NodePtr> v;
+  (v.push_back(std::forward<T>(n)), ...);
+  return v;
+}
+// Applies t after the node's own transform (worldFromObject := t * worldFromObject).
+NodePtr Transformed(NodePtr n, const Transform& t);
+
+}  // namespace csgrt

@@ -1,0 +1,382 @@
+#include "csg/tree.h"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace csgrt {
+
+std::vector<const SpanList*>& EvalScratch::ListPtrs(size_t depth) {
+  while (ptrs_.size() <= depth) ptrs_.emplace_back();
+  return ptrs_[depth];
+}
+
+std::vector<uint32_t>& EvalScratch::Candidates(size_t depth) {
+  while (candidates_.size() <= depth) candidates_.emplace_back();
+  return candidates_[depth];
+}
+
+// ------------------------------------------------------------------------------------------------
+// Compilation
+// ------------------------------------------------------------------------------------------------
+
+// A node as it reaches its compiled parent: with the transform and materials accumulated along
+// any same-operator chain that was flattened into the parent.
+struct CsgTree::Operand {
+  const Node* node;
+  Transform worldFromNode;  // includes node->transform
+  int material;             // effective material (node's own, else inherited)
+  int forcedMaterial;       // overrides every leaf below (cutsTakeMinuendMaterial)
+};
+
+namespace {
+
+std::string Where(const Node& n) { return n.origin.empty() ? std::string() : n.origin + ": "; }
+
+}  // namespace
+
+CsgTree::CsgTree(const Node& root, const Options& options) : options_(options) {
+  const int mat = root.material;
+  root_ = Compile(Operand{&root, root.transform, mat, kNoMaterial}, false, 1);
+  bounds_ = root_ >= 0 ? nodes_[root_].bounds : Bounds3();
+  for (uint32_t s : surfaces_) bounds_.Extend(leaves_[s].worldBounds);
+  stats_.leaves = leaves_.size() - surfaces_.size();
+  stats_.surfaces = surfaces_.size();
+}
+
+int32_t CsgTree::AddOperator(NodeKind kind, std::vector<int32_t> children) {
+  OpNode op;
+  op.kind = kind;
+  op.children = std::move(children);
+  switch (kind) {
+    case NodeKind::kUnion:
+      for (int32_t c : op.children) op.bounds.Extend(nodes_[c].bounds);
+      break;
+    case NodeKind::kIntersection:
+      op.bounds = Bounds3::Infinite();
+      for (int32_t c : op.children) op.bounds = Intersect(op.bounds, nodes_[c].bounds);
+      break;
+    case NodeKind::kDifference:
+      op.bounds = nodes_[op.children[0]].bounds;
+      break;
+    case NodeKind::kPrimitive:
+      break;
+  }
+  // A BVH over the children a ray may skip: a union's, or a difference's subtrahends.
+  const size_t first = kind == NodeKind::kDifference ? 1 : 0;
+  if (kind != NodeKind::kIntersection && op.children.size() - first >= options_.bvhMinChildren) {
+    std::vector<Bounds3> b;
+    for (size_t i = first; i < op.children.size(); ++i) b.push_back(nodes_[op.children[i]].bounds);
+    op.bvh = std::make_unique<Bvh>(b);
+    ++stats_.bvhNodes;
+  }
+  ++stats_.operators;
+  nodes_.push_back(std::move(op));
+  return static_cast<int32_t>(nodes_.size() - 1);
+}
+
+int32_t CsgTree::Compile(const Operand& o, bool underSolidOp, size_t depth) {
+  const Node& n = *o.node;
+  ++stats_.inputNodes;
+  depth_ = std::max(depth_, depth);
+
+  if (n.kind == NodeKind::kPrimitive) {
+    const Primitive& p = *n.primitive;
+    CompiledLeaf leaf;
+    leaf.primitive = n.primitive;
+    leaf.worldFromObject = o.worldFromNode;
+    leaf.objectFromWorld = o.worldFromNode.Inverse();
+    leaf.identity = o.worldFromNode.IsIdentity();
+    leaf.material = o.forcedMaterial != kNoMaterial ? o.forcedMaterial : o.material;
+    leaf.worldBounds = o.worldFromNode.Apply(p.Bounds());
+    leaf.origin = n.origin;
+    leaves_.push_back(std::move(leaf));
+    const uint32_t id = static_cast<uint32_t>(leaves_.size() - 1);
+    if (!p.IsSolid()) {
+      if (underSolidOp)
+        throw std::invalid_argument(Where(n) + "a " + std::string(p.Name()) +
+                                    " is a surface, not a solid: it cannot be an operand of an "
+                                    "intersection or a difference");
+      surfaces_.push_back(id);
+      return -1;
+    }
+    OpNode op;
+    op.kind = NodeKind::kPrimitive;
+    op.leaf = id;
+    op.bounds = leaves_[id].worldBounds;
+    nodes_.push_back(std::move(op));
+    return static_cast<int32_t>(nodes_.size() - 1);
+  }
+
+  if (n.children.empty()) return -1;  // an empty operator is the empty set
+
+  // Gather the operands, splicing same-operator children into this node (iteratively: a
+  // 10^4-deep chain of unions must not recurse here). For a difference, the minuend chain
+  // (((A - B) - C) - D) flattens to A - B - C - D, and unions among the subtrahends flatten too.
+  auto childOperand = [&](const Operand& parent, const Node& c) {
+    return Operand{&c, parent.worldFromNode * c.transform,
+                   c.material != kNoMaterial ? c.material : parent.material, parent.forcedMaterial};
+  };
+  auto spliceable = [&](const Node& c, NodeKind kind) {
+    return options_.flatten && c.kind == kind && !c.children.empty() && !c.cutsTakeMinuendMaterial;
+  };
+  auto gather = [&](const Operand& parent, NodeKind kind, size_t from,
+                    std::vector<Operand>& outOps) {
+    std::vector<Operand> stack;
+    for (size_t i = parent.node->children.size(); i-- > from;)
+      stack.push_back(childOperand(parent, *parent.node->children[i]));
+    while (!stack.empty()) {
+      Operand c = stack.back();
+      stack.pop_back();
+      if (spliceable(*c.node, kind)) {
+        ++stats_.flattened;
+        ++stats_.inputNodes;
+        for (size_t i = c.node->children.size(); i-- > 0;)
+          stack.push_back(childOperand(c, *c.node->children[i]));
+      } else {
+        outOps.push_back(c);
+      }
+    }
+  };
+
+  const bool solidOp = n.kind != NodeKind::kUnion;
+  std::vector<Operand> operands;
+  if (n.kind == NodeKind::kDifference) {
+    // Walk down the minuend chain, collecting each level's subtrahends (innermost level first,
+    // which keeps the children in the order they were written).
+    std::vector<Operand> chain{o};
+    while (true) {
+      const Operand& top = chain.back();
+      const Node& m = *top.node->children[0];
+      if (!spliceable(m, NodeKind::kDifference) || top.node->cutsTakeMinuendMaterial) break;
+      ++stats_.flattened;
+      ++stats_.inputNodes;
+      chain.push_back(childOperand(top, m));
+    }
+    const Operand& innermost = chain.back();
+    operands.push_back(childOperand(innermost, *innermost.node->children[0]));
+    for (size_t k = chain.size(); k-- > 0;) {
+      Operand level = chain[k];
+      if (level.node->cutsTakeMinuendMaterial) {
+        const Node& m = *level.node->children[0];
+        level.forcedMaterial = m.material != kNoMaterial ? m.material : level.material;
+      }
+      gather(level, NodeKind::kUnion, 1, operands);
+    }
+  } else {
+    gather(o, n.kind, 0, operands);
+  }
+
+  std::vector<int32_t> kids;
+  kids.reserve(operands.size());
+  for (size_t i = 0; i < operands.size(); ++i) {
+    const int32_t c = Compile(operands[i], solidOp, depth + 1);
+    if (c < 0) {
+      // An empty operand: it vanishes from a union and from a difference's subtrahends, empties
+      // an intersection, and empties a difference when it is the minuend.
+      if (n.kind == NodeKind::kIntersection || (n.kind == NodeKind::kDifference && i == 0)) {
+        ++stats_.foldedEmpty;
+        return -1;
+      }
+      continue;
+    }
+    if (options_.prune && n.kind == NodeKind::kDifference && i > 0 &&
+        !nodes_[kids[0]].bounds.Overlaps(nodes_[c].bounds)) {
+      ++stats_.droppedSubtrahends;
+      continue;
+    }
+    kids.push_back(c);
+  }
+  if (kids.empty()) return -1;
+  if (kids.size() == 1) return kids[0];  // a one-child operator is its child
+  const int32_t id = AddOperator(n.kind, std::move(kids));
+  if (options_.prune && n.kind == NodeKind::kIntersection && nodes_[id].bounds.Empty()) {
+    ++stats_.foldedEmpty;
+    return -1;
+  }
+  return id;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Evaluation
+// ------------------------------------------------------------------------------------------------
+
+void CsgTree::Spans(const Ray& r, TRange range, SpanList& out, EvalScratch& s) const {
+  ++s.counters.rays;
+  out.clear();
+  if (root_ < 0 || !r.IsValid() || std::isnan(range.min) || std::isnan(range.max) || range.Empty())
+    return;
+  Eval(root_, r, range, out, s, 0);
+}
+
+void CsgTree::EvalLeaf(uint32_t leaf, const Ray& r, TRange range, SpanList& out,
+                       EvalScratch& s) const {
+  const CompiledLeaf& l = leaves_[leaf];
+  ++s.counters.primitiveTests;
+  if (l.identity)
+    l.primitive->Spans(r, range, leaf, out);
+  else
+    l.primitive->Spans(l.objectFromWorld.Apply(r), range, leaf, out);
+}
+
+void CsgTree::Eval(int32_t node, const Ray& r, TRange range, SpanList& out, EvalScratch& s,
+                   size_t depth) const {
+  const OpNode& n = nodes_[node];
+  ++s.counters.nodesVisited;
+  out.clear();
+  // A node whose bounds the ray misses is not evaluated.
+  if (!n.bounds.IntersectP(r, range, nullptr, nullptr)) {
+    ++s.counters.boundsCulled;
+    return;
+  }
+  switch (n.kind) {
+    case NodeKind::kPrimitive:
+      EvalLeaf(n.leaf, r, range, out, s);
+      return;
+
+    case NodeKind::kUnion: {
+      std::vector<uint32_t>& cand = s.Candidates(depth);
+      cand.clear();
+      if (n.bvh)
+        n.bvh->Query(r, range, cand);
+      else
+        for (uint32_t i = 0; i < n.children.size(); ++i) cand.push_back(i);
+      std::vector<const SpanList*>& lists = s.ListPtrs(depth);
+      lists.clear();
+      size_t pushed = 0;
+      for (uint32_t i : cand) {
+        SpanList& l = s.Push();
+        ++pushed;
+        Eval(n.children[i], r, range, l, s, depth + 1);
+        if (!l.empty()) lists.push_back(&l);
+      }
+      if (lists.size() == 1) {
+        out = *lists[0];
+      } else if (lists.size() == 2) {
+        Union(*lists[0], *lists[1], out);
+        ++s.counters.merges;
+      } else if (lists.size() > 2) {
+        UnionAll(lists.data(), lists.size(), out, s.Events());
+        s.counters.merges += lists.size() - 1;
+      }
+      s.Pop(pushed);
+      return;
+    }
+
+    case NodeKind::kIntersection: {
+      // Each child is evaluated only within the extent of what is left, and the first empty
+      // result ends the node.
+      Eval(n.children[0], r, range, out, s, depth + 1);
+      SpanList& child = s.Push();
+      SpanList& tmp = s.Push();
+      for (size_t i = 1; i < n.children.size() && !out.empty(); ++i) {
+        const TRange narrowed{out.front().in.t, out.back().out.t};
+        Eval(n.children[i], r, narrowed, child, s, depth + 1);
+        Intersection(out, child, tmp);
+        ++s.counters.merges;
+        std::swap(out, tmp);
+      }
+      s.Pop(2);
+      return;
+    }
+
+    case NodeKind::kDifference: {
+      Eval(n.children[0], r, range, out, s, depth + 1);
+      if (out.empty()) return;  // A - B does not evaluate B where A is empty
+      std::vector<uint32_t>& cand = s.Candidates(depth);
+      cand.clear();
+      const TRange extent{out.front().in.t, out.back().out.t};
+      if (n.bvh) {
+        n.bvh->Query(r, extent, cand);
+        for (uint32_t& c : cand) ++c;  // the BVH indexes the subtrahends from 0
+      } else {
+        for (uint32_t i = 1; i < n.children.size(); ++i) cand.push_back(i);
+      }
+      SpanList& child = s.Push();
+      SpanList& tmp = s.Push();
+      for (uint32_t i : cand) {
+        // Subtrahends only inside what is left of the minuend.
+        const TRange narrowed{out.front().in.t, out.back().out.t};
+        Eval(n.children[i], r, narrowed, child, s, depth + 1);
+        if (child.empty()) continue;
+        Difference(out, child, tmp);
+        ++s.counters.merges;
+        std::swap(out, tmp);
+        if (out.empty()) break;
+      }
+      s.Pop(2);
+      return;
+    }
+  }
+}
+
+bool CsgTree::SurfaceHit(const Ray& r, TRange range, double* t, uint32_t* leaf,
+                         uint32_t* face) const {
+  bool hit = false;
+  for (uint32_t id : surfaces_) {
+    const CompiledLeaf& l = leaves_[id];
+    if (!l.worldBounds.IntersectP(r, range, nullptr, nullptr)) continue;
+    const Ray objRay = l.identity ? r : l.objectFromWorld.Apply(r);
+    double th;
+    uint32_t f;
+    if (l.primitive->Hit(objRay, range, &th, &f)) {
+      range.max = th;  // keep the closest
+      *t = th;
+      *leaf = id;
+      *face = f;
+      hit = true;
+    }
+  }
+  return hit;
+}
+
+bool CsgTree::ContainsNode(int32_t node, const Vec3& p) const {
+  const OpNode& n = nodes_[node];
+  if (!n.bounds.Contains(p) && n.bounds.IsFinite()) return false;
+  switch (n.kind) {
+    case NodeKind::kPrimitive: {
+      const CompiledLeaf& l = leaves_[n.leaf];
+      return l.primitive->Contains(l.identity ? p : l.objectFromWorld.Point(p));
+    }
+    case NodeKind::kUnion:
+      for (int32_t c : n.children)
+        if (ContainsNode(c, p)) return true;
+      return false;
+    case NodeKind::kIntersection:
+      for (int32_t c : n.children)
+        if (!ContainsNode(c, p)) return false;
+      return true;
+    case NodeKind::kDifference:
+      if (!ContainsNode(n.children[0], p)) return false;
+      for (size_t i = 1; i < n.children.size(); ++i)
+        if (ContainsNode(n.children[i], p)) return false;
+      return true;
+  }
+  return false;
+}
+
+bool CsgTree::Contains(const Vec3& p) const { return root_ >= 0 && ContainsNode(root_, p); }
+
+Vec3 CsgTree::WorldNormal(const Ray& r, const Boundary& b) const {
+  const CompiledLeaf& l = leaves_[b.leaf];
+  Vec3 n;
+  if (l.identity) {
+    n = l.primitive->Normal(r.At(b.t), b.face);
+  } else {
+    // The hit point in object space from the object-space ray (same t), then the normal back by
+    // the inverse transpose.
+    const Vec3 pObj = l.objectFromWorld.Apply(r).At(b.t);
+    n = l.worldFromObject.Normal(l.primitive->Normal(pObj, b.face));
+  }
+  const double len = n.norm();
+  if (len > 0 && std::isfinite(len)) n /= len;
+  return b.flipped ? -n : n;
+}
+
+std::string CsgTree::ToString() const {
+  std::ostringstream o;
+  o << "CsgTree{" << nodes_.size() << " nodes, " << leaves_.size() << " leaves, depth " << depth_
+    << ", bounds " << bounds_.ToString() << "}";
+  return o.str();
+}
+
+}  // namespace csgrt

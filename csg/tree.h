@@ -1,0 +1,142 @@
+// The compiled CSG tree: flat arrays of operator nodes and leaves, every leaf carrying its full
+// transform, every node its cached world bounds and, when it has many children, a BVH over them.
+// Built once from a Node tree; evaluated concurrently by any number of threads, each with its
+// own EvalScratch.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "csg/bvh.h"
+#include "csg/node.h"
+#include "csg/span.h"
+
+namespace csgrt {
+
+struct CompiledLeaf {
+  std::shared_ptr<const Primitive> primitive;
+  Transform worldFromObject;
+  Transform objectFromWorld;
+  bool identity = true;  // worldFromObject is the identity: no ray transform needed
+  int material = kNoMaterial;
+  Bounds3 worldBounds;
+  std::string origin;
+};
+
+// What compilation left out or reshaped (reported by --stats).
+struct CompileStats {
+  size_t inputNodes = 0;
+  size_t leaves = 0;
+  size_t operators = 0;
+  size_t flattened = 0;           // same-operator children spliced into their parent
+  size_t droppedSubtrahends = 0;  // subtrahends whose bounds miss the minuend
+  size_t foldedEmpty = 0;         // intersections with disjoint bounds (and empty results)
+  size_t bvhNodes = 0;            // operator nodes given a BVH over their children
+  size_t surfaces = 0;            // non-solid leaves (triangles) rendered as surfaces
+};
+
+// Work counters, per thread (in EvalScratch), summed by the caller.
+struct EvalCounters {
+  uint64_t rays = 0;
+  uint64_t nodesVisited = 0;
+  uint64_t primitiveTests = 0;
+  uint64_t boundsCulled = 0;  // nodes skipped because the ray missed their bounds
+  uint64_t merges = 0;        // span-list merges performed
+  void Add(const EvalCounters& o) {
+    rays += o.rays;
+    nodesVisited += o.nodesVisited;
+    primitiveTests += o.primitiveTests;
+    boundsCulled += o.boundsCulled;
+    merges += o.merges;
+  }
+};
+
+// Per-thread scratch: span lists handed out as a stack during a ray's evaluation, reused across
+// rays so the hot path stops allocating after warm-up.
+class EvalScratch {
+ public:
+  SpanList& Push() {
+    if (top_ == lists_.size()) lists_.emplace_back(std::make_unique<SpanList>());
+    return *lists_[top_++];
+  }
+  void Pop(size_t n = 1) { top_ -= n; }
+  std::vector<UnionEvent>& Events() { return events_; }
+  std::vector<const SpanList*>& ListPtrs(size_t depth);
+  std::vector<uint32_t>& Candidates(size_t depth);
+  EvalCounters counters;
+
+ private:
+  std::vector<std::unique_ptr<SpanList>> lists_;
+  size_t top_ = 0;
+  std::vector<UnionEvent> events_;
+  // Deques: growing them while an outer recursion level holds a reference must not move it.
+  std::deque<std::vector<const SpanList*>> ptrs_;
+  std::deque<std::vector<uint32_t>> candidates_;
+};
+
+class CsgTree {
+ public:
+  struct Options {
+    bool flatten = true;
+    bool prune = true;  // drop subtrahends that miss the minuend, fold disjoint intersections
+    size_t bvhMinChildren = 4;  // n-ary nodes with at least this many children get a BVH
+  };
+
+  CsgTree() = default;
+  // Throws std::invalid_argument when the tree is malformed (e.g. a surface used as an operand
+  // of an intersection or difference), naming the node's origin.
+  explicit CsgTree(const Node& root) : CsgTree(root, Options{}) {}
+  CsgTree(const Node& root, const Options& options);
+
+  // The solid's spans along a world-space ray, clipped to range. Thread-safe (const).
+  void Spans(const Ray& r, TRange range, SpanList& out, EvalScratch& scratch) const;
+  // Closest non-solid surface (triangle) hit in range; false if none.
+  bool SurfaceHit(const Ray& r, TRange range, double* t, uint32_t* leaf, uint32_t* face) const;
+  // The point-membership oracle: the boolean of the leaves' Contains.
+  bool Contains(const Vec3& p) const;
+
+  // Unit world-space normal at boundary b of ray r (outward from the solid the spans bound:
+  // a subtrahend's surface comes back flipped).
+  Vec3 WorldNormal(const Ray& r, const Boundary& b) const;
+  int MaterialOf(const Boundary& b) const {
+    return b.IsSurface() ? leaves_[b.leaf].material : kNoMaterial;
+  }
+
+  Bounds3 Bounds() const { return bounds_; }
+  bool Empty() const { return root_ < 0 && surfaces_.empty(); }
+  const std::vector<CompiledLeaf>& Leaves() const { return leaves_; }
+  const CompileStats& Stats() const { return stats_; }
+  size_t Depth() const { return depth_; }
+  std::string ToString() const;
+
+ private:
+  struct OpNode {
+    NodeKind kind;                  // kPrimitive: a leaf reference
+    uint32_t leaf = 0;              // kPrimitive only
+    std::vector<int32_t> children;  // node indices; for difference, [0] is the minuend
+    Bounds3 bounds;
+    std::unique_ptr<Bvh> bvh;  // over children (for difference: over the subtrahends)
+  };
+
+  struct Operand;
+  int32_t Compile(const Operand& o, bool underSolidOp, size_t depth);
+  int32_t AddOperator(NodeKind kind, std::vector<int32_t> children);
+  void Eval(int32_t node, const Ray& r, TRange range, SpanList& out, EvalScratch& s,
+            size_t depth) const;
+  void EvalLeaf(uint32_t leaf, const Ray& r, TRange range, SpanList& out, EvalScratch& s) const;
+  bool ContainsNode(int32_t node, const Vec3& p) const;
+
+  std::vector<OpNode> nodes_;
+  std::vector<CompiledLeaf> leaves_;
+  std::vector<uint32_t> surfaces_;  // leaf indices of non-solid leaves
+  int32_t root_ = -1;
+  Bounds3 bounds_;
+  size_t depth_ = 0;
+  CompileStats stats_;
+  Options options_;
+};
+
+}  // namespace csgrt

@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per folder: every .cpp in tests/<dir> goes into csgrt_<dir>_tests.
+# Tests are discovered when ctest runs (PRE_TEST), so a sanitizer build does not run them twice.
+function(csgrt_test_dir dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  set(target csgrt_${dir}_tests)
+  add_executable(${target} ${srcs})
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main csgrt_warnings)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    CSGRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CSGRT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${dir})
+endfunction()
+
+csgrt_test_dir(csg csgrt::core)
+csgrt_test_dir(primitives csgrt::core)
+
+# Further suites register themselves in their own CMakeLists (render, reference, ...).
+file(GLOB extra CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+foreach(f ${extra})
+  get_filename_component(d ${f} DIRECTORY)
+  add_subdirectory(${d})
+endforeach()
