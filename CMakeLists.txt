@@ -61,6 +61,11 @@ if(CSGRT_BUILD_REFERENCE AND EXISTS ${PROJECT_SOURCE_DIR}/csg/reference/CMakeLis
   add_subdirectory(csg/reference)
 endif()
 
+# --- The stability suite (csgrt stability and its CTest cases) --------------------------------
+if(EXISTS ${PROJECT_SOURCE_DIR}/csg/stability/CMakeLists.txt)
+  add_subdirectory(csg/stability)
+endif()
+
 # --- The renderer and the command --------------------------------------------------------------
 if(CSGRT_BUILD_RENDER AND EXISTS ${PROJECT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)

@@ -1,0 +1,55 @@
+// A scene as every reader produces it (JSON, OpenSCAD, MIT 6.837) and the renderer consumes it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "csg/math.h"
+#include "csg/node.h"
+
+namespace csgrt {
+
+struct Material {
+  std::string name;
+  Vec3 diffuse = Vec3(0.8, 0.8, 0.8);
+  Vec3 specular = Vec3::Zero();  // Phong, optional (MIT 6.837 PhongMaterial)
+  double shininess = 0;
+};
+
+struct Light {
+  enum class Kind { kPoint, kDirectional };
+  Kind kind = Kind::kPoint;
+  Vec3 position = Vec3::Zero();     // point
+  Vec3 direction = Vec3(0, 0, -1);  // directional: the direction the light travels
+  Vec3 color = Vec3::Ones();        // point: intensity I (radiance I / falloff); directional: C
+  // Point lights: I / (c + l r + q r^2). The native format's default is (0, 0, 1): 1/r^2.
+  Vec3 attenuation = Vec3(0, 0, 1);
+};
+
+struct Camera {
+  enum class Kind { kPerspective, kOrthographic };
+  Kind kind = Kind::kPerspective;
+  Vec3 eye = Vec3(0, 0, 5);
+  Vec3 direction = Vec3(0, 0, -1);  // viewing direction (need not be unit)
+  Vec3 up = Vec3(0, 1, 0);
+  double fovDegrees = 40;  // perspective: vertical field of view
+  double size = 5;         // orthographic: height of the view in world units
+  // Orthographic cameras count hits behind the eye (the seed's convention): tmin = -inf.
+  bool hitsBehindEye = false;
+};
+
+struct Scene {
+  std::string path;  // the file it was read from
+  Camera camera;
+  bool cameraGiven = false;  // false: the reader left the camera to be framed automatically
+  int width = 800, height = 600, samples = 1;
+  Vec3 background = Vec3::Zero();
+  Vec3 ambient = Vec3(0.1, 0.1, 0.1);
+  std::vector<Light> lights;
+  std::vector<Material> materials;  // Node::material indexes this
+  NodePtr root;                     // null: an empty scene
+  // Readers' own display conventions (MIT 6.837: shade back faces, |n| normals).
+  bool shadeBack = true;
+};
+
+}  // namespace csgrt
