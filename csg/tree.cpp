@@ -273,7 +273,7 @@ void CsgTree::Eval(int32_t node, const Ray& r, TRange range, SpanList& out, Eval
         Eval(n.children[i], r, narrowed, child, s, depth + 1);
         Intersection(out, child, tmp);
         ++s.counters.merges;
-        std::swap(out, tmp);
+        out = tmp;  // a copy, not a swap: each list keeps the capacity it grew to
       }
       s.Pop(2);
       return;
@@ -300,7 +300,7 @@ void CsgTree::Eval(int32_t node, const Ray& r, TRange range, SpanList& out, Eval
         if (child.empty()) continue;
         Difference(out, child, tmp);
         ++s.counters.merges;
-        std::swap(out, tmp);
+        out = tmp;  // a copy, not a swap: each list keeps the capacity it grew to
         if (out.empty()) break;
       }
       s.Pop(2);

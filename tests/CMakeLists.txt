@@ -20,6 +20,10 @@ endfunction()
 
 csgrt_test_dir(csg csgrt::core)
 csgrt_test_dir(primitives csgrt::core)
+# Replaces the global operator new to count allocations; sanitizers replace it too.
+if(NOT CSGRT_SANITIZE)
+  csgrt_test_dir(alloc csgrt::core)
+endif()
 
 # Further suites register themselves in their own CMakeLists (render, reference, ...).
 file(GLOB extra CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
