@@ -30,6 +30,10 @@ struct CsgTree::Operand {
 
 namespace {
 
+// Up to this many subtrahends crossing a ray are subtracted one at a time (each narrowing the
+// window for the next, and stopping once nothing is left); beyond it they are united first.
+constexpr size_t kSequentialSubtrahends = 16;
+
 std::string Where(const Node& n) { return n.origin.empty() ? std::string() : n.origin + ": "; }
 
 }  // namespace
@@ -293,6 +297,24 @@ void CsgTree::Eval(int32_t node, const Ray& r, TRange range, SpanList& out, Eval
       }
       SpanList& child = s.Push();
       SpanList& tmp = s.Push();
+      if (cand.size() > kSequentialSubtrahends) {
+        // Many subtrahends cross this ray: subtracting them one by one would cost
+        // O(k * |result|), quadratic when each leaves a hole. Union them in one sort-based sweep
+        // (O(N log N)) and subtract once.
+        std::vector<const SpanList*>& lists = s.ListPtrs(depth);
+        lists.clear();
+        for (uint32_t i : cand) {
+          SpanList& l = s.Push();
+          Eval(n.children[i], r, extent, l, s, depth + 1);
+          if (!l.empty()) lists.push_back(&l);
+        }
+        UnionAll(lists.data(), lists.size(), child, s.Events());
+        Difference(out, child, tmp);
+        s.counters.merges += lists.size();
+        out = tmp;
+        s.Pop(cand.size() + 2);
+        return;
+      }
       for (uint32_t i : cand) {
         // Subtrahends only inside what is left of the minuend.
         const TRange narrowed{out.front().in.t, out.back().out.t};
