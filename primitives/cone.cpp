@@ -1,0 +1,141 @@
+#include "primitives/cone.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "primitives/local_frame.h"
+
+namespace csgrt {
+
+namespace {
+
+// a*b - c*d with one rounding error instead of a cancellation (Kahan; pbrt's
+// DifferenceOfProducts). std::fma is explicit, so -ffp-contract=off does not affect it.
+double DifferenceOfProducts(double a, double b, double c, double d) {
+  const double cd = c * d;
+  const double err = std::fma(-c, d, cd);
+  return std::fma(a, b, -cd) + err;
+}
+
+}  // namespace
+
+Cone::Cone(const Vec3& p0, const Vec3& p1, double r0, double r1)
+    : p0_(p0), p1_(p1), r0_(r0), r1_(r1) {
+  if (!p0.allFinite() || !p1.allFinite())
+    throw std::invalid_argument("cone/cylinder: end points must be finite");
+  if (!std::isfinite(r0) || !std::isfinite(r1) || !(r0 >= 0) || !(r1 >= 0))
+    throw std::invalid_argument("cone/cylinder: radii must be finite and not negative");
+  if (r0 == 0 && r1 == 0) throw std::invalid_argument("cone: at most one radius may be 0");
+  height_ = (p1 - p0).norm();
+  if (!(height_ > 0) || !std::isfinite(height_))
+    throw std::invalid_argument("cone/cylinder: p0 and p1 must differ (zero height)");
+  axis_ = (p1 - p0) / height_;
+  frame_ = LocalFrameFromAxis(axis_);
+  slope_ = (r1 - r0) / height_;
+  midLocal_ = Vec3(0, 0, 0.5 * height_);
+  bounds_ = Padded(Union(DiscBounds(p0, axis_, r0), DiscBounds(p1, axis_, r1)), 4);
+}
+
+void Cone::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) const {
+  out.clear();
+  if (!ray.IsValid()) return;
+  const Vec3 o = Local(ray.o);
+  const Vec3 d = frame_ * ray.d;  // a rotation: t keeps the caller's units
+
+  // The slab 0 <= z <= h between the cap planes. A ray parallel to them is inside only strictly
+  // between them (a ray in a cap plane gets nothing).
+  Boundary slabIn{-kInf}, slabOut{kInf};
+  if (d.z() == 0) {
+    if (!(o.z() > 0 && o.z() < height_)) return;
+  } else {
+    slabIn = Boundary{(0 - o.z()) / d.z(), leaf, kCap0};
+    slabOut = Boundary{(height_ - o.z()) / d.z(), leaf, kCap1};
+    if (slabIn.t > slabOut.t) std::swap(slabIn, slabOut);
+  }
+
+  // The side: f(t) = x^2 + y^2 - (r0 + k z)^2 <= 0 on the nappe that holds the slab. Move the
+  // origin to the point of the line closest to the axis midpoint first, so the coefficients stay
+  // of the size of the cone however far the ray starts (robustness.md A.1, A.5 rule 5).
+  const double dd = d.squaredNorm();
+  const double shift = -(o - midLocal_).dot(d) / dd;
+  const Vec3 s = o + shift * d;
+  const double k = slope_;
+  const double rho = r0_ + k * s.z();  // the radius at the shifted origin's height
+  const double a = d.x() * d.x() + d.y() * d.y() - k * k * d.z() * d.z();
+  const double bh = s.x() * d.x() + s.y() * d.y() - k * d.z() * rho;  // b / 2
+  const double c = s.x() * s.x() + s.y() * s.y() - rho * rho;
+  Boundary sideIn{-kInf}, sideOut{kInf};
+  if (a == 0 && bh == 0) {
+    // Parallel to the axis of a cylinder (or to a generator, through nothing): f is constant.
+    if (!(c < 0)) return;
+  } else {
+    const double disc = DifferenceOfProducts(bh, bh, a, c);  // (b/2)^2 - a c
+    double u0, u1;
+    if (disc > 0) {
+      // Stable quadratic: q has no cancellation; roots q/a and c/q (a == 0 gives an infinite
+      // root and the linear one, which is what the half-line cases below need).
+      const double q = -(bh + std::copysign(std::sqrt(disc), bh));
+      u0 = q / a;
+      u1 = c / q;
+      if (u0 > u1) std::swap(u0, u1);
+    } else if (a < 0) {
+      u0 = u1 = -bh / a;  // through the apex (to rounding): both half-lines meet there
+    } else {
+      return;  // a miss, or tangent to the side: a measure-zero touch
+    }
+    if (a >= 0) {
+      // The inside is [u0, u1] (a half-line when a == 0).
+      sideIn = Boundary{shift + u0, leaf, kSide};
+      sideOut = Boundary{shift + u1, leaf, kSide};
+    } else if (d.z() * k < 0) {
+      // Steeper than the side: the line crosses both nappes; (-inf, u0] is the one on the
+      // slab's side of the apex when the line runs towards the wide end as t decreases.
+      sideOut = Boundary{shift + u0, leaf, kSide};
+    } else {
+      sideIn = Boundary{shift + u1, leaf, kSide};
+    }
+  }
+
+  // Inside both; at an equal t (the rim) the cap is taken.
+  Span span{sideIn.t > slabIn.t ? sideIn : slabIn, sideOut.t < slabOut.t ? sideOut : slabOut};
+  if (!(span.in.t < span.out.t)) return;
+  if (span.in.t < range.min) span.in = Boundary{range.min};
+  if (span.out.t > range.max) span.out = Boundary{range.max};
+  out.Append(span);
+}
+
+bool Cone::Contains(const Vec3& p) const {
+  const Vec3 q = Local(p);
+  if (!(q.z() >= 0 && q.z() <= height_)) return false;
+  const double rho = std::max(0.0, r0_ + slope_ * q.z());
+  return std::hypot(q.x(), q.y()) <= rho;
+}
+
+Vec3 Cone::Normal(const Vec3& p, uint32_t face) const {
+  if (face == kCap0) return -axis_;
+  if (face == kCap1) return axis_;
+  // Side: the gradient of x^2 + y^2 - (r0 + k z)^2 is proportional to (radial, -k).
+  const Vec3 q = Local(p);
+  const double len = std::hypot(q.x(), q.y());
+  if (!(len > 0)) return slope_ < 0 ? axis_ : -axis_;  // the apex: along the axis, outward
+  const Vec3 nLocal(q.x() / len, q.y() / len, -slope_);
+  return frame_.transpose() * nLocal;
+}
+
+std::string Cone::ToString() const {
+  std::ostringstream s;
+  s.precision(17);
+  s << "cone{p0 " << csgrt::ToString(p0_) << ", p1 " << csgrt::ToString(p1_) << ", r0 " << r0_
+    << ", r1 " << r1_ << "}";
+  return s.str();
+}
+
+std::string Cylinder::ToString() const {
+  std::ostringstream s;
+  s.precision(17);
+  s << "cylinder{p0 " << csgrt::ToString(p0()) << ", p1 " << csgrt::ToString(p1()) << ", radius "
+    << radius() << "}";
+  return s.str();
+}
+
+}  // namespace csgrt

@@ -1,0 +1,53 @@
+#include "primitives/halfspace.h"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace csgrt {
+
+HalfSpace::HalfSpace(const Vec3& normal, double offset) : normal_(normal), offset_(offset) {
+  if (!normal.allFinite() || normal.squaredNorm() == 0 || !std::isfinite(offset))
+    throw std::invalid_argument(
+        "halfspace: the normal must be finite and non-zero, the offset "
+        "finite");
+  bounds_ = Bounds3::Infinite();
+  // An axis-aligned normal bounds one axis: n_i x_i <= offset. The quotient is rounded, so step
+  // it one ulp outward to keep the bound conservative.
+  for (int i = 0; i < 3; ++i) {
+    if (normal[(i + 1) % 3] != 0 || normal[(i + 2) % 3] != 0) continue;
+    const double x = offset / normal[i];
+    if (!std::isfinite(x)) break;
+    if (normal[i] > 0)
+      bounds_.hi[i] = std::nextafter(x, kInf);
+    else
+      bounds_.lo[i] = std::nextafter(x, -kInf);
+  }
+}
+
+void HalfSpace::Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) const {
+  out.clear();
+  if (!r.IsValid()) return;
+  // n.(o + t d) <= offset  <=>  t (n.d) <= offset - n.o.
+  const double nd = normal_.dot(r.d);
+  const double gap = offset_ - normal_.dot(r.o);
+  Span s{Boundary{-kInf}, Boundary{kInf}};
+  if (nd == 0) {
+    if (!(gap > 0)) return;  // outside, or lying in the plane
+  } else if (nd > 0) {
+    s.out = Boundary{gap / nd, leaf, 0};  // leaving through the plane
+  } else {
+    s.in = Boundary{gap / nd, leaf, 0};  // entering through the plane
+  }
+  if (s.in.t < range.min) s.in = Boundary{range.min};
+  if (s.out.t > range.max) s.out = Boundary{range.max};
+  out.Append(s);
+}
+
+std::string HalfSpace::ToString() const {
+  std::ostringstream s;
+  s.precision(17);
+  s << "halfspace{normal " << csgrt::ToString(normal_) << ", offset " << offset_ << "}";
+  return s.str();
+}
+
+}  // namespace csgrt
