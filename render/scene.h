@@ -50,6 +50,14 @@ struct Scene {
   NodePtr root;                     // null: an empty scene
   // Readers' own display conventions (MIT 6.837: shade back faces, |n| normals).
   bool shadeBack = true;
+  // Normal view as (|nx|, |ny|, |nz|) (MIT 6.837) instead of (n + 1) / 2.
+  bool absNormals = false;
+  // Colours are display values, written without sRGB encoding (OpenSCAD's and the course's
+  // images were).
+  bool linearOutput = false;
+  // The reader that made the scene ("json", "openscad", "mit6837"); commands use it to apply
+  // that format's command-line conventions (e.g. OpenSCAD's --camera).
+  std::string format;
 };
 
 }  // namespace csgrt
