@@ -1,15 +1,48 @@
-// Placeholder until the spans subcommand lands.
-#include <cstdio>
+// csgrt spans SCENE [--tmin T] [--tmax T]: rays on stdin, the scene's spans along them on stdout
+// (the protocol in render/spans_protocol.h), so the spans are scriptable and checkable.
+#include <unistd.h>
 
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "csg/input_error.h"
 #include "render/cli.h"
+#include "render/scene_load.h"
+#include "render/spans_protocol.h"
 
 namespace csgrt::cli {
 
 Command AddSpansCommand(CLI::App& app) {
-  CLI::App* sub = app.add_subcommand("spans", "not built yet");
-  return {sub, [] {
-            std::fprintf(stderr, "csgrt: spans is not built yet\n");
-            return 2;
+  struct Args {
+    std::string scene;
+    double tmin = 0;
+    double tmax = std::numeric_limits<double>::infinity();
+    std::string format = "auto";
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "spans",
+      "Read rays from stdin, one \"ox oy oz dx dy dz\" per line; print each ray's spans through "
+      "the scene's solid as \"N t_in1 t_out1 ... t_inN t_outN\" (17 digits, inf/-inf). Blank "
+      "lines and lines starting with # are skipped. Surfaces (triangles) have no spans.");
+  sub->add_option("scene", args->scene, "scene file")->required();
+  sub->add_option("--tmin", args->tmin,
+                  "start of the t-window (default 0; write --tmin=-inf for the whole line)");
+  sub->add_option("--tmax", args->tmax, "end of the t-window (default inf)");
+  sub->add_option("--format", args->format, "scene format: " + SupportedSceneFormats());
+  return {sub, [args] {
+            if (std::isnan(args->tmin) || std::isnan(args->tmax) || !(args->tmin <= args->tmax))
+              throw InputError("<command line>", 0, 0,
+                               "--tmin must not exceed --tmax (got " + std::to_string(args->tmin) +
+                                   ", " + std::to_string(args->tmax) + ")");
+            LoadOptions options;
+            options.format = args->format;
+            const Scene scene = LoadScene(args->scene, options);
+            const CsgTree tree = CompileSceneTree(scene);
+            SpansProtocol protocol(tree, TRange{args->tmin, args->tmax}, "<stdin>");
+            protocol.Run(STDIN_FILENO, STDOUT_FILENO);
+            return 0;
           }};
 }
 

@@ -1,0 +1,126 @@
+#include "render/scene_load.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <string_view>
+
+#include "csg/input_error.h"
+#include "render/scene_json.h"
+
+namespace csgrt {
+
+namespace {
+
+std::string ReadWholeFile(const std::string& path, uint64_t maxBytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, 0, 0, "is a folder, not a scene file");
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path, 0, 0, std::string("cannot open: ") + std::strerror(errno));
+  std::string text;
+  char buf[1 << 16];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+    if (text.size() + n > maxBytes) {
+      std::fclose(f);
+      throw InputError(path, 0, 0,
+                       "file is larger than the limit of " + std::to_string(maxBytes) +
+                           " bytes (LoadOptions::limits.maxFileBytes)");
+    }
+    text.append(buf, n);
+  }
+  const bool failed = std::ferror(f);
+  std::fclose(f);
+  if (failed) throw InputError(path, 0, 0, "read error");
+  return text;
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// True when the first thing after whitespace and comments is '{'.
+bool LooksLikeJson(std::string_view t) {
+  size_t i = 0;
+  while (i < t.size()) {
+    const char c = t[i];
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
+      ++i;
+    } else if (t.compare(i, 2, "//") == 0) {
+      i = t.find('\n', i);
+      if (i == std::string_view::npos) return false;
+    } else if (t.compare(i, 2, "/*") == 0) {
+      i = t.find("*/", i + 2);
+      if (i == std::string_view::npos) return false;
+      i += 2;
+    } else {
+      return c == '{';
+    }
+  }
+  return false;
+}
+
+std::string DetectFormat(const std::string& path, const std::string& text) {
+  const std::string ext = Lower(std::filesystem::path(path).extension().string());
+  if (ext == ".json" || ext == ".jsonc") return "json";
+  // Other readers add their extensions here.
+  if (LooksLikeJson(text)) return "json";
+  return {};
+}
+
+}  // namespace
+
+std::string SupportedSceneFormats() { return "auto, json"; }
+
+Scene LoadScene(const std::string& path, const LoadOptions& options) {
+  const std::string text = ReadWholeFile(path, options.limits.maxFileBytes);
+  std::string format = options.format.empty() ? "auto" : options.format;
+  if (format == "auto") {
+    format = DetectFormat(path, text);
+    if (format.empty())
+      throw InputError(path, 0, 0,
+                       "unknown scene format (supported: JSON scenes, *.json, or any file "
+                       "starting with '{'); name the format with --format");
+  }
+  if (format == "json") return ReadJsonScene(text, path, options);
+  // Other readers add their formats here.
+  throw InputError(
+      path, 0, 0,
+      "unknown scene format \"" + format + "\" (supported: " + SupportedSceneFormats() + ")");
+}
+
+CsgTree CompileSceneTree(const Scene& scene, const CsgTree::Options& options) {
+  if (!scene.root) return CsgTree();
+  try {
+    return CsgTree(*scene.root, options);
+  } catch (const std::invalid_argument& e) {
+    // The message starts with the failing node's origin, "file:line:col: ". Split it back into
+    // its parts; a file name may itself contain ':', so the numbers are found from the right
+    // of the first ": " that follows ":digits:digits".
+    const std::string what = e.what();
+    size_t pos = 0;
+    while ((pos = what.find(": ", pos)) != std::string::npos) {
+      const size_t c2 = what.rfind(':', pos - 1);
+      const size_t c1 =
+          c2 == std::string::npos || c2 == 0 ? std::string::npos : what.rfind(':', c2 - 1);
+      auto digits = [&](size_t a, size_t b) {
+        if (a >= b) return false;
+        for (size_t i = a; i < b; ++i)
+          if (!std::isdigit(static_cast<unsigned char>(what[i]))) return false;
+        return true;
+      };
+      if (c1 != std::string::npos && digits(c1 + 1, c2) && digits(c2 + 1, pos)) {
+        throw InputError(what.substr(0, c1), std::stoi(what.substr(c1 + 1, c2 - c1 - 1)),
+                         std::stoi(what.substr(c2 + 1, pos - c2 - 1)), what.substr(pos + 2));
+      }
+      pos += 2;
+    }
+    throw InputError(scene.path, 0, 0, what);
+  }
+}
+
+}  // namespace csgrt
