@@ -1019,6 +1019,8 @@ Scene ReadOpenScadCsg(const std::string& text, const std::string& path, OpenScad
                       const SceneLimits& limits) {
   Scene scene;
   scene.path = path;
+  scene.format = "openscad";
+  scene.linearOutput = true;  // OpenSCAD's colours are shown as they are
   Parser parser(text, path, limits);
   const std::vector<Statement> top = parser.File();
   // OpenSCAD's default colour for uncoloured solids (Cornfield scheme: CGAL_FACE_FRONT_COLOR).
