@@ -283,52 +283,253 @@ void CsgTree::Eval(int32_t node, const Ray& r, TRange range, SpanList& out, Eval
       return;
     }
 
-    case NodeKind::kDifference: {
+    case NodeKind::kDifference:
       Eval(n.children[0], r, range, out, s, depth + 1);
-      if (out.empty()) return;  // A - B does not evaluate B where A is empty
-      std::vector<uint32_t>& cand = s.Candidates(depth);
-      cand.clear();
-      const TRange extent{out.front().in.t, out.back().out.t};
-      if (n.bvh) {
-        n.bvh->Query(r, extent, cand);
-        for (uint32_t& c : cand) ++c;  // the BVH indexes the subtrahends from 0
-      } else {
-        for (uint32_t i = 1; i < n.children.size(); ++i) cand.push_back(i);
+      Subtract(n, r, out, s, depth);
+      return;
+  }
+}
+
+void CsgTree::Subtract(const OpNode& n, const Ray& r, SpanList& out, EvalScratch& s,
+                       size_t depth) const {
+  if (out.empty()) return;  // A - B does not evaluate B where A is empty
+  std::vector<uint32_t>& cand = s.Candidates(depth);
+  cand.clear();
+  const TRange extent{out.front().in.t, out.back().out.t};
+  if (n.bvh) {
+    n.bvh->Query(r, extent, cand);
+    for (uint32_t& c : cand) ++c;  // the BVH indexes the subtrahends from 0
+  } else {
+    for (uint32_t i = 1; i < n.children.size(); ++i) cand.push_back(i);
+  }
+  SpanList& child = s.Push();
+  SpanList& tmp = s.Push();
+  if (cand.size() > kSequentialSubtrahends) {
+    // Many subtrahends cross this ray: subtracting them one by one would cost
+    // O(k * |result|), quadratic when each leaves a hole. Union them in one sort-based sweep
+    // (O(N log N)) and subtract once.
+    std::vector<const SpanList*>& lists = s.ListPtrs(depth);
+    lists.clear();
+    for (uint32_t i : cand) {
+      SpanList& l = s.Push();
+      Eval(n.children[i], r, extent, l, s, depth + 1);
+      if (!l.empty()) lists.push_back(&l);
+    }
+    UnionAll(lists.data(), lists.size(), child, s.Events());
+    Difference(out, child, tmp);
+    s.counters.merges += lists.size();
+    out = tmp;
+    s.Pop(cand.size() + 2);
+    return;
+  }
+  for (uint32_t i : cand) {
+    // Subtrahends only inside what is left of the minuend.
+    const TRange narrowed{out.front().in.t, out.back().out.t};
+    Eval(n.children[i], r, narrowed, child, s, depth + 1);
+    if (child.empty()) continue;
+    Difference(out, child, tmp);
+    ++s.counters.merges;
+    out = tmp;  // a copy, not a swap: each list keeps the capacity it grew to
+    if (out.empty()) break;
+  }
+  s.Pop(2);
+}
+
+// ------------------------------------------------------------------------------------------------
+// First-boundary and any-hit evaluation
+// ------------------------------------------------------------------------------------------------
+
+namespace {
+
+// FirstHit on a difference with a BVH first subtracts within this fraction of the minuend's
+// extent from its entry, and widens the window fourfold until it holds a hit. (A speed choice
+// only: every window's answer is exact, since clipping commutes with the booleans.)
+constexpr double kFirstWindowFraction = 1.0 / 8;
+// Occluded first evaluates the shadow ray within t in [-h, tLight], h this fraction of the
+// scene's scale along the ray. (A speed choice only: a window that does not hold the own
+// crossing is widened to the whole line.)
+constexpr double kShadowWindowFraction = 1e-6;
+
+}  // namespace
+
+bool CsgTree::FirstIn(int32_t node, const Ray& r, TRange range, Boundary* b, EvalScratch& s,
+                      size_t depth) const {
+  const OpNode& n = nodes_[node];
+  switch (n.kind) {
+    case NodeKind::kPrimitive: {
+      ++s.counters.nodesVisited;
+      if (!n.bounds.IntersectP(r, range, nullptr, nullptr)) {
+        ++s.counters.boundsCulled;
+        return false;
       }
-      SpanList& child = s.Push();
-      SpanList& tmp = s.Push();
-      if (cand.size() > kSequentialSubtrahends) {
-        // Many subtrahends cross this ray: subtracting them one by one would cost
-        // O(k * |result|), quadratic when each leaves a hole. Union them in one sort-based sweep
-        // (O(N log N)) and subtract once.
-        std::vector<const SpanList*>& lists = s.ListPtrs(depth);
-        lists.clear();
-        for (uint32_t i : cand) {
-          SpanList& l = s.Push();
-          Eval(n.children[i], r, extent, l, s, depth + 1);
-          if (!l.empty()) lists.push_back(&l);
+      SpanList& l = s.Push();
+      EvalLeaf(n.leaf, r, range, l, s);
+      const bool found = !l.empty();
+      if (found) *b = l.front().in;
+      s.Pop();
+      return found;
+    }
+
+    case NodeKind::kUnion: {
+      ++s.counters.nodesVisited;
+      if (!n.bounds.IntersectP(r, range, nullptr, nullptr)) {
+        ++s.counters.boundsCulled;
+        return false;
+      }
+      // The union's first in is its children's earliest first in; on a tie the child that comes
+      // first in Eval's order wins (Union and UnionAll prefer the earlier list), which is the
+      // order visited here, so a later child only counts when strictly earlier. Each child is
+      // evaluated only up to the best hit so far.
+      bool found = false;
+      TRange window = range;
+      auto visit = [&](uint32_t i, double) {
+        Boundary cb;
+        if (FirstIn(n.children[i], r, window, &cb, s, depth + 1) && (!found || cb.t < b->t)) {
+          *b = cb;
+          found = true;
+          window.max = cb.t;
         }
-        UnionAll(lists.data(), lists.size(), child, s.Events());
-        Difference(out, child, tmp);
-        s.counters.merges += lists.size();
-        out = tmp;
-        s.Pop(cand.size() + 2);
-        return;
+        return !(found && window.max <= range.min);  // nothing can come before the start
+      };
+      if (n.bvh) {
+        n.bvh->Traverse(r, &window, visit);
+      } else {
+        for (uint32_t i = 0; i < n.children.size(); ++i)
+          if (!visit(i, 0)) break;
       }
-      for (uint32_t i : cand) {
-        // Subtrahends only inside what is left of the minuend.
-        const TRange narrowed{out.front().in.t, out.back().out.t};
-        Eval(n.children[i], r, narrowed, child, s, depth + 1);
-        if (child.empty()) continue;
-        Difference(out, child, tmp);
-        ++s.counters.merges;
-        out = tmp;  // a copy, not a swap: each list keeps the capacity it grew to
-        if (out.empty()) break;
+      return found;
+    }
+
+    case NodeKind::kIntersection: {
+      SpanList& l = s.Push();
+      Eval(node, r, range, l, s, depth);
+      const bool found = !l.empty();
+      if (found) *b = l.front().in;
+      s.Pop();
+      return found;
+    }
+
+    case NodeKind::kDifference: {
+      ++s.counters.nodesVisited;
+      if (!n.bounds.IntersectP(r, range, nullptr, nullptr)) {
+        ++s.counters.boundsCulled;
+        return false;
+      }
+      SpanList& minuend = s.Push();
+      SpanList& out = s.Push();
+      Eval(n.children[0], r, range, minuend, s, depth + 1);
+      bool found = false;
+      if (!minuend.empty()) {
+        const double lo = minuend.front().in.t, hi = minuend.back().out.t;
+        // (A n W) - B = (A - B) n W: a hit found inside window W is the first one.
+        double step = n.bvh ? (hi - lo) * kFirstWindowFraction : kInf;
+        while (true) {
+          const double windowEnd = lo + step;
+          const bool whole = !(windowEnd < hi);
+          out = minuend;
+          if (!whole) out.Clip(TRange{range.min, windowEnd});
+          Subtract(n, r, out, s, depth);
+          if (!out.empty()) {
+            *b = out.front().in;
+            found = true;
+            break;
+          }
+          if (whole) break;
+          ++s.counters.windowRetries;
+          step *= 4;
+        }
       }
       s.Pop(2);
-      return;
+      return found;
     }
   }
+  return false;
+}
+
+bool CsgTree::FirstHit(const Ray& r, TRange range, Boundary* hit, EvalScratch& s) const {
+  ++s.counters.rays;
+  ++s.counters.firstHitRays;
+  if (root_ < 0 || !r.IsValid() || std::isnan(range.min) || std::isnan(range.max) || range.Empty())
+    return false;
+  Boundary b;
+  if (!FirstIn(root_, r, range, &b, s, 0)) return false;
+  if (b.IsSurface()) {
+    *hit = b;
+    return true;
+  }
+  // The ray starts inside the solid: the visible wall is the first span's out.
+  SpanList& l = s.Push();
+  Eval(root_, r, range, l, s, 0);
+  bool found = false;
+  if (!l.empty() && l.front().out.IsSurface()) {
+    *hit = l.front().out;
+    found = true;
+  }
+  s.Pop();
+  return found;
+}
+
+bool CsgTree::BlockedBy(const SpanList& l, double tLight, uint32_t ownLeaf, double halfWidth,
+                        bool* decided, Boundary* blocker) {
+  // The crossing of ownLeaf at the origin: its boundary nearest to t = 0.
+  const size_t nb = 2 * l.size();
+  size_t ownK = nb;
+  double ownDist = kInf;
+  for (size_t k = 0; k < nb; ++k) {
+    const Boundary& b = l.BoundaryAt(k);
+    if (b.leaf == ownLeaf && std::abs(b.t) < ownDist) {
+      ownDist = std::abs(b.t);
+      ownK = k;
+    }
+  }
+  // Within a window of half-width h, a crossing nearer than h is the nearest on the whole line.
+  *decided = ownDist < halfWidth;
+  if (!*decided) return false;
+  for (size_t k = 0; k < nb; ++k) {
+    const Boundary& b = l.BoundaryAt(k);
+    if (k != ownK && b.IsSurface() && b.t > 0 && b.t < tLight) {
+      if (blocker) *blocker = b;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool CsgTree::Occluded(const Ray& r, double tLight, uint32_t ownLeaf, EvalScratch& s,
+                       Boundary* blocker) const {
+  ++s.counters.rays;
+  ++s.counters.occludedRays;
+  if (root_ < 0 || !r.IsValid() || !(tLight > 0)) return false;
+  SpanList& l = s.Push();
+  // The window's half-width in t: a small fraction of the scene's size (or of the ray's origin
+  // distance, for a point far outside the scene), in units of the ray's direction.
+  const double scale =
+      std::max(bounds_.IsFinite() ? bounds_.Scale() : 0.0, r.o.cwiseAbs().maxCoeff());
+  double h = kShadowWindowFraction * scale / r.d.norm();
+  if (!(h > 0) || !std::isfinite(h)) h = kInf;
+  bool decided = false, blocked = false;
+  if (h < kInf) {
+    Eval(root_, r, TRange{-h, tLight}, l, s, 0);
+    blocked = BlockedBy(l, tLight, ownLeaf, h, &decided, blocker);
+  }
+  if (!decided) {
+    if (h < kInf) ++s.counters.windowRetries;
+    Eval(root_, r, TRange{-kInf, tLight}, l, s, 0);
+    blocked = BlockedBy(l, tLight, ownLeaf, kInf, &decided, blocker);
+    if (!decided) {
+      // No crossing of ownLeaf anywhere: every surface boundary in (0, tLight) blocks.
+      blocked = false;
+      for (size_t k = 0; k < 2 * l.size() && !blocked; ++k) {
+        const Boundary& b = l.BoundaryAt(k);
+        if (b.IsSurface() && b.t > 0 && b.t < tLight) {
+          if (blocker) *blocker = b;
+          blocked = true;
+        }
+      }
+    }
+  }
+  s.Pop();
+  return blocked;
 }
 
 bool CsgTree::SurfaceHit(const Ray& r, TRange range, double* t, uint32_t* leaf,

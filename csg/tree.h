@@ -43,14 +43,22 @@ struct EvalCounters {
   uint64_t rays = 0;
   uint64_t nodesVisited = 0;
   uint64_t primitiveTests = 0;
-  uint64_t boundsCulled = 0;  // nodes skipped because the ray missed their bounds
-  uint64_t merges = 0;        // span-list merges performed
+  uint64_t boundsCulled = 0;     // nodes skipped because the ray missed their bounds
+  uint64_t merges = 0;           // span-list merges performed
+  uint64_t firstHitRays = 0;     // FirstHit queries (primary rays)
+  uint64_t occludedRays = 0;     // Occluded queries (shadow rays)
+  uint64_t childrenSkipped = 0;  // union children FirstHit never evaluated (beyond the best hit)
+  uint64_t windowRetries = 0;    // FirstHit / Occluded windows that had to be widened
   void Add(const EvalCounters& o) {
     rays += o.rays;
     nodesVisited += o.nodesVisited;
     primitiveTests += o.primitiveTests;
     boundsCulled += o.boundsCulled;
     merges += o.merges;
+    firstHitRays += o.firstHitRays;
+    occludedRays += o.occludedRays;
+    childrenSkipped += o.childrenSkipped;
+    windowRetries += o.windowRetries;
   }
 };
 
@@ -93,6 +101,21 @@ class CsgTree {
 
   // The solid's spans along a world-space ray, clipped to range. Thread-safe (const).
   void Spans(const Ray& r, TRange range, SpanList& out, EvalScratch& scratch) const;
+  // The visible boundary of the solid along r: the first span's in, or, when the ray starts
+  // inside (that in is the window's clipped end), its out; false when Spans(r, range) has no such
+  // surface boundary. Always equal to reading Spans, but cheaper: a union visits its children
+  // near to far and stops at the first box that starts beyond the best hit so far; a difference
+  // with a BVH subtracts within a window from the minuend's entry that grows until it holds a
+  // hit; other operators read full spans within the window narrowed so far.
+  bool FirstHit(const Ray& r, TRange range, Boundary* hit, EvalScratch& s) const;
+  // The shadow test on the solids (surfaces are the caller's, see render/shading.h), with no
+  // epsilon: the shadow ray starts exactly at a hit point on leaf ownLeaf; its spans over
+  // [-inf, tLight] are read, the crossing of ownLeaf at the origin is its boundary nearest t = 0,
+  // and the ray is blocked iff another surface boundary lies in (0, tLight). Always equal to
+  // that rule on full spans; evaluated first in a small window around t = 0 (the crossing there
+  // identifies itself), and over the whole line only when the window cannot decide.
+  bool Occluded(const Ray& r, double tLight, uint32_t ownLeaf, EvalScratch& s,
+                Boundary* blocker = nullptr) const;
   // Closest non-solid surface (triangle) hit in range; false if none.
   bool SurfaceHit(const Ray& r, TRange range, double* t, uint32_t* leaf, uint32_t* face) const;
   // The point-membership oracle: the boolean of the leaves' Contains.
@@ -126,6 +149,15 @@ class CsgTree {
   int32_t AddOperator(NodeKind kind, std::vector<int32_t> children);
   void Eval(int32_t node, const Ray& r, TRange range, SpanList& out, EvalScratch& s,
             size_t depth) const;
+  // Subtracts node n's subtrahends from out (which holds the minuend's spans on entry).
+  void Subtract(const OpNode& n, const Ray& r, SpanList& out, EvalScratch& s, size_t depth) const;
+  // The in boundary of the first span of Eval(node, range) (possibly a clipped end).
+  bool FirstIn(int32_t node, const Ray& r, TRange range, Boundary* b, EvalScratch& s,
+               size_t depth) const;
+  // The shadow rule on the spans in l (see Occluded); false in *decided when ownLeaf's crossing
+  // is not within (-halfWidth, halfWidth).
+  static bool BlockedBy(const SpanList& l, double tLight, uint32_t ownLeaf, double halfWidth,
+                        bool* decided, Boundary* blocker);
   void EvalLeaf(uint32_t leaf, const Ray& r, TRange range, SpanList& out, EvalScratch& s) const;
   bool ContainsNode(int32_t node, const Vec3& p) const;
 
