@@ -8,6 +8,9 @@
 #include <string_view>
 
 #include "csg/input_error.h"
+#include "render/mit6837.h"
+#include "render/openscad_csg.h"
+#include "render/openscad_scad.h"
 #include "render/scene_json.h"
 
 namespace csgrt {
@@ -68,13 +71,16 @@ std::string DetectFormat(const std::string& path, const std::string& text) {
   const std::string ext = Lower(std::filesystem::path(path).extension().string());
   if (ext == ".json" || ext == ".jsonc") return "json";
   // Other readers add their extensions here.
+  if (ext == ".csg") return "csg";
+  if (ext == ".scad") return "scad";
   if (LooksLikeJson(text)) return "json";
+  if (LooksLikeMit6837(text)) return "mit6837";
   return {};
 }
 
 }  // namespace
 
-std::string SupportedSceneFormats() { return "auto, json"; }
+std::string SupportedSceneFormats() { return "auto, json, csg, scad, mit6837"; }
 
 Scene LoadScene(const std::string& path, const LoadOptions& options) {
   const std::string text = ReadWholeFile(path, options.limits.maxFileBytes);
@@ -84,10 +90,22 @@ Scene LoadScene(const std::string& path, const LoadOptions& options) {
     if (format.empty())
       throw InputError(path, 0, 0,
                        "unknown scene format (supported: JSON scenes, *.json, or any file "
-                       "starting with '{'); name the format with --format");
+                       "starting with '{'; OpenSCAD *.csg and *.scad; MIT 6.837 scenes); name "
+                       "the format with --format");
   }
   if (format == "json") return ReadJsonScene(text, path, options);
   // Other readers add their formats here.
+  if (format == "csg" || format == "scad") {
+    OpenScadFacets facets;
+    try {
+      facets = ParseOpenScadFacets(options.facets);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(path, 0, 0, e.what());
+    }
+    if (format == "csg") return ReadOpenScadCsg(text, path, facets, options.limits);
+    return LoadOpenScadScadFile(path, facets, options.limits);
+  }
+  if (format == "mit6837") return ReadMit6837Scene(text, path, options.limits);
   throw InputError(
       path, 0, 0,
       "unknown scene format \"" + format + "\" (supported: " + SupportedSceneFormats() + ")");

@@ -26,6 +26,8 @@ struct SceneLimits {
   int maxSamples = 4096;                      // image.samples (per pixel)
   size_t maxDepth = 1000;                     // nesting depth of the document (JSON levels)
   size_t maxNodes = 2'000'000;                // shapes and operators in the scene tree
+  size_t maxMeshVertices = 10'000'000;        // per mesh file
+  size_t maxMeshTriangles = 10'000'000;       // per mesh file
 };
 
 struct LoadOptions {
@@ -33,6 +35,8 @@ struct LoadOptions {
   std::string format = "auto";
   SceneLimits limits;
   // Reader-specific options go below, one member (or struct) per reader.
+  // OpenSCAD (.csg, .scad): "exact" quadrics or "openscad" (tessellated as OpenSCAD 2021 does).
+  std::string facets = "exact";
 };
 
 // Reads and parses a scene file. Relative file references inside it (meshes) are resolved
