@@ -19,6 +19,7 @@ Command AddSpansCommand(CLI::App& app) {
     double tmin = 0;
     double tmax = std::numeric_limits<double>::infinity();
     std::string format = "auto";
+    std::string facets = "exact";
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -31,6 +32,10 @@ Command AddSpansCommand(CLI::App& app) {
                   "start of the t-window (default 0; write --tmin=-inf for the whole line)");
   sub->add_option("--tmax", args->tmax, "end of the t-window (default inf)");
   sub->add_option("--format", args->format, "scene format: " + SupportedSceneFormats());
+  sub->add_option("--facets", args->facets,
+                  "OpenSCAD inputs: exact (true spheres and cylinders) or openscad (tessellated "
+                  "as OpenSCAD does, to compare with its exported mesh)")
+      ->check(CLI::IsMember({"exact", "openscad"}));
   return {sub, [args] {
             if (std::isnan(args->tmin) || std::isnan(args->tmax) || !(args->tmin <= args->tmax))
               throw InputError("<command line>", 0, 0,
@@ -38,6 +43,7 @@ Command AddSpansCommand(CLI::App& app) {
                                    ", " + std::to_string(args->tmax) + ")");
             LoadOptions options;
             options.format = args->format;
+            options.facets = args->facets;
             const Scene scene = LoadScene(args->scene, options);
             const CsgTree tree = CompileSceneTree(scene);
             SpansProtocol protocol(tree, TRange{args->tmin, args->tmax}, "<stdin>");
