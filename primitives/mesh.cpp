@@ -1,0 +1,454 @@
+#include "primitives/mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace csgrt {
+
+std::atomic<uint64_t> Mesh::heapFallbacks_{0};
+
+namespace {
+
+// ---- Exact sign of a*b - c*d -------------------------------------------------------------------
+// The products are split exactly with fma (error-free unless they underflow), and the four terms
+// are summed into a non-overlapping expansion (Shewchuk's Grow-Expansion); its most significant
+// non-zero component has the sign of the exact value.
+void TwoSum(double a, double b, double* s, double* e) {
+  *s = a + b;
+  const double bv = *s - a;
+  *e = (a - (*s - bv)) + (b - bv);
+}
+
+int ExactSignOfDifferenceOfProducts(double a, double b, double c, double d) {
+  const double p = a * b, pe = std::fma(a, b, -p);
+  const double q = c * d, qe = std::fma(c, d, -q);
+  const double terms[4] = {pe, -qe, p, -q};
+  double h[4];
+  int n = 0;
+  for (double x : terms) {
+    double carry = x;
+    for (int i = 0; i < n; ++i) TwoSum(carry, h[i], &carry, &h[i]);
+    h[n++] = carry;
+  }
+  for (int i = n - 1; i >= 0; --i)
+    if (h[i] != 0) return h[i] > 0 ? 1 : -1;
+  return 0;
+}
+
+int Sign(double x) { return (x > 0) - (x < 0); }
+
+// ---- The crossing rule
+// --------------------------------------------------------------------------- Woop, Benthin & Wald
+// (JCGT 2013): the ray becomes the +z axis after translating by -o, permuting axes and shearing;
+// each vertex is transformed on its own, so the 2D edge function of an edge shared by two triangles
+// is exactly the negation in the other one.
+//
+// Which triangles does the ray cross? Those whose projected triangle contains the origin of the
+// 2D plane. Two refinements make this an exact, consistent predicate on the transformed vertices:
+//  1. Sign: a computed edge function Qx*Py - Qy*Px that is non-zero already has the exact sign
+//     (rounding is monotone, so fl(Qx*Py) and fl(Qy*Px) never swap order); one that rounds to 0
+//     is recomputed exactly.
+//  2. Ties (exactly 0: the ray passes through the edge's line, e.g. through an edge or a vertex):
+//     the origin is perturbed symbolically to (eps, eps^2), which gives the edge function the
+//     sign of (Qy - Py), or of (Px - Qx) when that is 0. The sign of a difference of doubles is
+//     exact and flips with the edge's direction, so of two triangles sharing the edge exactly one
+//     claims the ray; around a vertex, exactly the triangles a generic nearby ray would cross.
+// A triangle whose projection has no area (an edge parallel to the ray, or the ray in its plane)
+// is never crossed by the perturbed ray and is skipped.
+//
+// So the crossings are those of a generic line with a closed polyhedral surface: a ray through
+// an edge or vertex where the surface is crossed counts once, one that merely grazes it there
+// gets 0 or 2 crossings (entering and leaving at the same t, which cancel), and the signs over
+// the whole line sum to zero. Spans follow from the running sum of the signs (see Spans).
+int EdgeSign(double value, double px, double py, double qx, double qy) {
+  if (value != 0) return Sign(value);
+  if (const int s = ExactSignOfDifferenceOfProducts(qx, py, qy, px)) return s;
+  if (const int s = Sign(qy - py)) return s;
+  return Sign(px - qx);
+}
+
+struct RayFrame {
+  int kx, ky, kz;
+  double sx, sy, sz;
+  Vec3 o, d;
+
+  explicit RayFrame(const Ray& r) : o(r.o), d(r.d) {
+    const Vec3 a = r.d.cwiseAbs();
+    kz = a.x() >= a.y() ? (a.x() >= a.z() ? 0 : 2) : (a.y() >= a.z() ? 1 : 2);
+    kx = (kz + 1) % 3;
+    ky = (kx + 1) % 3;
+    if (r.d[kz] < 0) std::swap(kx, ky);  // keep the winding
+    sx = r.d[kx] / r.d[kz];
+    sy = r.d[ky] / r.d[kz];
+    sz = 1.0 / r.d[kz];
+  }
+};
+
+// The crossing of the ray with triangle (v0, v1, v2), if any: t and +1 (entering) / -1.
+bool CrossTriangle(const RayFrame& f, const Vec3& v0, const Vec3& v1, const Vec3& v2,
+                   const Vec3& normal, double* t, int* sign) {
+  const Vec3 a = v0 - f.o, b = v1 - f.o, c = v2 - f.o;
+  const double ax = a[f.kx] - f.sx * a[f.kz], ay = a[f.ky] - f.sy * a[f.kz];
+  const double bx = b[f.kx] - f.sx * b[f.kz], by = b[f.ky] - f.sy * b[f.kz];
+  const double cx = c[f.kx] - f.sx * c[f.kz], cy = c[f.ky] - f.sy * c[f.kz];
+  const double u = cx * by - cy * bx;  // edge (b, c)
+  const double v = ax * cy - ay * cx;  // edge (c, a)
+  const double w = bx * ay - by * ax;  // edge (a, b)
+  const int su = EdgeSign(u, bx, by, cx, cy);
+  if (su == 0) return false;
+  const int sv = EdgeSign(v, cx, cy, ax, ay);
+  if (sv != su) return false;
+  const int sw = EdgeSign(w, ax, ay, bx, by);
+  if (sw != su) return false;
+  // With the axes kept right-handed, a positive projected orientation means d . n < 0.
+  *sign = su;
+  const double det = u + v + w;
+  if (det != 0) {
+    const double az = f.sz * a[f.kz], bz = f.sz * b[f.kz], cz = f.sz * c[f.kz];
+    *t = (u * az + v * bz + w * cz) / det;
+  } else {
+    // The edge functions all rounded to 0 (a triangle tiny against its distance): intersect the
+    // plane instead; d . n is not 0 here because the projection has area.
+    *t = normal.dot(a) / normal.dot(f.d);
+  }
+  return std::isfinite(*t);
+}
+
+// Crossings of one query: an inline buffer that covers every ordinary ray, with a heap fallback
+// (counted) for rays through very many layers.
+class CrossingBuffer {
+ public:
+  static constexpr size_t kInline = 64;
+  explicit CrossingBuffer(std::atomic<uint64_t>& fallbacks) : fallbacks_(fallbacks) {}
+  void push_back(const Mesh::Crossing& c) {
+    if (size_ < kInline) {
+      inline_[size_++] = c;
+      return;
+    }
+    if (heap_.empty()) {
+      fallbacks_.fetch_add(1, std::memory_order_relaxed);
+      heap_.assign(inline_, inline_ + size_);
+    }
+    heap_.push_back(c);
+    ++size_;
+  }
+  Mesh::Crossing* begin() { return heap_.empty() ? inline_ : heap_.data(); }
+  Mesh::Crossing* end() { return begin() + size_; }
+  size_t size() const { return size_; }
+
+ private:
+  Mesh::Crossing inline_[kInline];
+  std::vector<Mesh::Crossing> heap_;
+  size_t size_ = 0;
+  std::atomic<uint64_t>& fallbacks_;
+};
+
+void SortCrossings(Mesh::Crossing* b, Mesh::Crossing* e) {
+  // Leaving before entering at equal t, then by face: a deterministic order.
+  std::sort(b, e, [](const Mesh::Crossing& x, const Mesh::Crossing& y) {
+    if (x.t != y.t) return x.t < y.t;
+    if (x.sign != y.sign) return x.sign < y.sign;
+    return x.face < y.face;
+  });
+}
+
+uint64_t EdgeKey(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
+
+}  // namespace
+
+// ---- Construction
+// ----------------------------------------------------------------------------------
+
+Mesh::Mesh(PolyMesh mesh) : mesh_(std::move(mesh)) {
+  const size_t nv = mesh_.vertices.size();
+  for (size_t i = 0; i < nv; ++i)
+    if (!mesh_.vertices[i].allFinite())
+      throw std::invalid_argument("mesh: vertex " + std::to_string(i) + " is not finite");
+  if (nv >= 0xffffffffu) throw std::invalid_argument("mesh: too many vertices");
+  std::vector<std::array<uint32_t, 3>> kept;
+  kept.reserve(mesh_.triangles.size());
+  for (size_t i = 0; i < mesh_.triangles.size(); ++i) {
+    const auto& t = mesh_.triangles[i];
+    for (uint32_t k : t)
+      if (k >= nv)
+        throw std::invalid_argument("mesh: triangle " + std::to_string(i) + " uses vertex " +
+                                    std::to_string(k) + " but there are only " +
+                                    std::to_string(nv) + " vertices");
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) {
+      ++dropped_;
+      continue;
+    }
+    kept.push_back(t);
+  }
+  mesh_.triangles = std::move(kept);
+  const size_t nt = mesh_.triangles.size();
+  if (nt == 0) throw std::invalid_argument("mesh: no triangles");
+  if (nt >= 0x7fffffffu) throw std::invalid_argument("mesh: too many triangles");
+
+  // Closed and consistently oriented: every directed edge once, and its reverse once.
+  std::unordered_map<uint64_t, uint32_t> edges;
+  edges.reserve(3 * nt);
+  for (uint32_t i = 0; i < nt; ++i) {
+    const auto& t = mesh_.triangles[i];
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = t[k], b = t[(k + 1) % 3];
+      auto [it, inserted] = edges.emplace(EdgeKey(a, b), i);
+      if (!inserted)
+        throw std::invalid_argument(
+            "mesh: edge " + std::to_string(a) + "-" + std::to_string(b) +
+            " is used in the same direction by triangles " + std::to_string(it->second) + " and " +
+            std::to_string(i) +
+            " (non-manifold edge or inconsistent orientation; a closed mesh has each edge in "
+            "exactly two triangles, in opposite directions)");
+    }
+  }
+  for (const auto& [key, tri] : edges) {
+    const uint32_t a = uint32_t(key >> 32), b = uint32_t(key);
+    if (!edges.count(EdgeKey(b, a)))
+      throw std::invalid_argument("mesh: edge " + std::to_string(a) + "-" + std::to_string(b) +
+                                  " of triangle " + std::to_string(tri) +
+                                  " has no neighbour: the mesh is not closed");
+  }
+
+  // Orientation as a whole: the signed volume must be positive (flip an inside-out mesh).
+  double volume = 0;
+  for (const auto& t : mesh_.triangles) {
+    const Vec3& a = mesh_.vertices[t[0]];
+    volume += a.dot((mesh_.vertices[t[1]] - a).cross(mesh_.vertices[t[2]] - a));
+  }
+  if (!(volume != 0) || !std::isfinite(volume))
+    throw std::invalid_argument("mesh: encloses no volume");
+  if (volume < 0) {
+    reoriented_ = true;
+    for (auto& t : mesh_.triangles) std::swap(t[1], t[2]);
+  }
+
+  normals_.resize(nt);
+  for (uint32_t i = 0; i < nt; ++i) {
+    const auto& t = mesh_.triangles[i];
+    const Vec3& a = mesh_.vertices[t[0]];
+    normals_[i] = (mesh_.vertices[t[1]] - a).cross(mesh_.vertices[t[2]] - a);
+  }
+  // A zero-area triangle borrows a neighbour's normal (it is crossed only by rounding).
+  for (uint32_t i = 0; i < nt; ++i) {
+    if (normals_[i] != Vec3::Zero()) continue;
+    ++zeroArea_;
+    const auto& t = mesh_.triangles[i];
+    for (int k = 0; k < 3 && normals_[i] == Vec3::Zero(); ++k) {
+      const uint32_t a = t[k], b = t[(k + 1) % 3];
+      for (uint64_t key : {EdgeKey(a, b), EdgeKey(b, a)}) {
+        const uint32_t j = edges.at(key);
+        if (j != i && normals_[i] == Vec3::Zero()) normals_[i] = normals_[j];
+      }
+    }
+  }
+
+  for (const Vec3& v : mesh_.vertices) {
+    bounds_.Extend(v);
+    maxAbs_ = std::max(maxAbs_, v.cwiseAbs().maxCoeff());
+  }
+  // Pad by a relative rounding bound so a tree's culling never drops a crossing this mesh reports.
+  const Vec3 pad = Vec3::Constant(Gamma(4) * maxAbs_);
+  bounds_ = Bounds3(bounds_.lo - pad, bounds_.hi + pad);
+
+  std::vector<Vec3> centroids(nt);
+  order_.resize(nt);
+  for (uint32_t i = 0; i < nt; ++i) {
+    const auto& t = mesh_.triangles[i];
+    centroids[i] = (mesh_.vertices[t[0]] + mesh_.vertices[t[1]] + mesh_.vertices[t[2]]) / 3;
+    order_[i] = i;
+  }
+  nodes_.reserve(2 * nt / 2 + 1);
+  Build(centroids, 0, uint32_t(nt), 0);
+}
+
+// Median split on the widest centroid axis: depth <= log2(n) + 1, so a fixed stack suffices.
+uint32_t Mesh::Build(std::vector<Vec3>& centroids, uint32_t begin, uint32_t end, int depth) {
+  constexpr uint32_t kLeafSize = 4;
+  const uint32_t index = uint32_t(nodes_.size());
+  nodes_.emplace_back();
+  Bounds3 box, cbox;
+  for (uint32_t i = begin; i < end; ++i) {
+    const auto& t = mesh_.triangles[order_[i]];
+    for (uint32_t k : t) box.Extend(mesh_.vertices[k]);
+    cbox.Extend(centroids[order_[i]]);
+  }
+  nodes_[index].lo = box.lo;
+  nodes_[index].hi = box.hi;
+  if (end - begin <= kLeafSize) {
+    nodes_[index].first = begin;
+    nodes_[index].count = end - begin;
+    return index;
+  }
+  int axis = 0;
+  const Vec3 ext = cbox.Diagonal();
+  if (ext.y() > ext[axis]) axis = 1;
+  if (ext.z() > ext[axis]) axis = 2;
+  const uint32_t mid = begin + (end - begin) / 2;
+  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                   [&](uint32_t a, uint32_t b) { return centroids[a][axis] < centroids[b][axis]; });
+  Build(centroids, begin, mid, depth + 1);
+  const uint32_t right = Build(centroids, mid, end, depth + 1);
+  nodes_[index].first = right;
+  nodes_[index].count = 0;
+  return index;
+}
+
+// Visits every triangle whose box, padded conservatively, the ray's line touches within range.
+// The padding covers the rounding of the transformed vertices in CrossTriangle (a few ulps of
+// |v - o| <= maxAbs + |o|), so a crossing the triangle test reports is never culled here.
+template <class Sink>
+void Mesh::Traverse(const Ray& r, TRange range, Sink&& sink) const {
+  const double pad = Gamma(8) * (maxAbs_ + r.o.cwiseAbs().maxCoeff());
+  const Vec3 inv = r.d.cwiseInverse();
+  auto touches = [&](const Node& n) {
+    double a = range.min, b = range.max;
+    for (int i = 0; i < 3; ++i) {
+      double tn = ((n.lo[i] - pad) - r.o[i]) * inv[i];
+      double tf = ((n.hi[i] + pad) - r.o[i]) * inv[i];
+      if (tn > tf) std::swap(tn, tf);
+      a = tn > a ? tn : a;  // NaN (0 * inf) never narrows
+      b = tf < b ? tf : b;
+      if (a > b) return false;
+    }
+    return true;
+  };
+  uint32_t stack[96];
+  int sp = 0;
+  if (!touches(nodes_[0])) return;
+  stack[sp++] = 0;
+  while (sp > 0) {
+    const Node& n = nodes_[stack[--sp]];
+    if (n.count > 0) {
+      for (uint32_t i = 0; i < n.count; ++i) sink(order_[n.first + i]);
+      continue;
+    }
+    const uint32_t self = uint32_t(&n - nodes_.data());
+    if (touches(nodes_[n.first])) stack[sp++] = n.first;
+    if (touches(nodes_[self + 1])) stack[sp++] = self + 1;
+  }
+}
+
+namespace {
+template <class Buffer>
+void Collect(const Mesh& m, const std::vector<Vec3>& normals, const Ray& r, TRange range,
+             Buffer& buf, const auto& traverse) {
+  const RayFrame f(r);
+  const auto& tris = m.polymesh().triangles;
+  const auto& vs = m.polymesh().vertices;
+  traverse([&](uint32_t i) {
+    const auto& t = tris[i];
+    double th;
+    int s;
+    if (CrossTriangle(f, vs[t[0]], vs[t[1]], vs[t[2]], normals[i], &th, &s) && th >= range.min &&
+        th <= range.max)
+      buf.push_back(Mesh::Crossing{th, i, s});
+  });
+}
+}  // namespace
+
+void Mesh::Crossings(const Ray& r, TRange range, std::vector<Crossing>& out) const {
+  out.clear();
+  if (!r.IsValid()) return;
+  Collect(*this, normals_, r, range, out, [&](auto&& sink) { Traverse(r, range, sink); });
+  SortCrossings(out.data(), out.data() + out.size());
+}
+
+// Spans from the running sum of crossing signs along the whole line (from t = -inf, where the
+// sum is 0), so a ray starting inside needs no special case, and a range ending inside the mesh
+// cannot split an event in two. A span opens where the sum goes from <= 0 to > 0 and closes where
+// it drops back, so overlapping shells behave as a union.
+//
+// Events: the crossings of one vertex or edge by the ray come from triangles sharing that vertex,
+// at t's that agree up to rounding, in any order. Consecutive crossings (sorted by t) are one
+// event when their triangles share a vertex with the event's and their t's differ by no more
+// than the rounding bound below; the event's net sign decides: +1 enters, -1 leaves, 0 is a graze
+// (the surface is touched, not crossed) and toggles nothing. So no ulp-thin sliver span or gap
+// appears where a ray passes through a vertex or edge.
+//
+// Rounding bound: t = T / det is computed from vertex coordinates taken relative to o, so its
+// error is a few ulps of |v - o| <= maxAbs + |o| (in units of |d|), amplified by 1/cos of the
+// angle between the ray and the triangle's normal. 16 ulps covers the dozen operations.
+void Mesh::Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) const {
+  out.clear();
+  if (!r.IsValid() || range.Empty()) return;
+  CrossingBuffer buf(heapFallbacks_);
+  const TRange line{-kInf, kInf};
+  Collect(*this, normals_, r, line, buf, [&](auto&& sink) { Traverse(r, line, sink); });
+  SortCrossings(buf.begin(), buf.end());
+  const double dn = r.d.norm();
+  const double base = Gamma(16) * (maxAbs_ + r.o.cwiseAbs().maxCoeff()) / dn;
+  auto cosine = [&](uint32_t f) {
+    return std::abs(normals_[f].dot(r.d)) / (normals_[f].norm() * dn);
+  };
+  auto sharesVertex = [&](uint32_t f, uint32_t g) {
+    const auto &a = mesh_.triangles[f], &b = mesh_.triangles[g];
+    for (uint32_t x : a)
+      if (x == b[0] || x == b[1] || x == b[2]) return true;
+    return false;
+  };
+  int sum = 0;
+  Boundary in;
+  const Crossing* c = buf.begin();
+  const Crossing* const end = buf.end();
+  while (c != end) {
+    const Crossing* const first = c;
+    const int before = sum;
+    uint32_t enterFace = c->face, leaveFace = c->face;
+    bool sawEnter = false, sawLeave = false;
+    double tEnter = c->t, tLeave = c->t;
+    for (;;) {
+      sum += c->sign;
+      if (c->sign > 0 && !sawEnter) enterFace = c->face, tEnter = c->t, sawEnter = true;
+      if (c->sign < 0 && !sawLeave) leaveFace = c->face, tLeave = c->t, sawLeave = true;
+      const Crossing* const prev = c++;
+      if (c == end) break;
+      if (c->t != prev->t) {
+        const double tol = base / std::min(cosine(c->face), cosine(prev->face));
+        if (!(c->t - prev->t <= tol)) break;
+        bool adjacent = false;
+        for (const Crossing* g = first; g != c && !adjacent; ++g)
+          adjacent = sharesVertex(g->face, c->face);
+        if (!adjacent) break;
+      }
+    }
+    if (before <= 0 && sum > 0) {
+      in = Boundary{tEnter, leaf, enterFace};
+    } else if (before > 0 && sum <= 0) {
+      Boundary o{tLeave, leaf, leaveFace};
+      if (o.t > range.min && in.t < range.max) {
+        if (in.t < range.min) in = Boundary{range.min};
+        if (o.t > range.max) o = Boundary{range.max};
+        out.Append(in, o);
+      }
+    }
+  }
+}
+
+// Inside when the crossings ahead of p along a fixed generic direction sum to less than zero
+// (the sum behind p, which is the winding count at p, is minus that on a closed mesh).
+bool Mesh::Contains(const Vec3& p) const {
+  if (!p.allFinite()) return false;
+  const Ray r{p, Vec3(0.5257311121191336, 0.6881909602355868, 0.4996491502962813)};
+  const TRange ahead{0, kInf};
+  CrossingBuffer buf(heapFallbacks_);
+  Collect(*this, normals_, r, ahead, buf, [&](auto&& sink) { Traverse(r, ahead, sink); });
+  int sum = 0;
+  for (const Crossing& c : buf)
+    if (c.t > 0) sum += c.sign;
+  return sum < 0;
+}
+
+Vec3 Mesh::Normal(const Vec3&, uint32_t face) const {
+  return face < normals_.size() ? normals_[face] : Vec3(0, 0, 1);
+}
+
+std::string Mesh::ToString() const {
+  return "mesh{" + std::to_string(mesh_.vertices.size()) + " vertices, " +
+         std::to_string(mesh_.triangles.size()) + " triangles}";
+}
+
+}  // namespace csgrt

@@ -1,0 +1,80 @@
+// A closed triangle mesh as a solid: watertight ray/triangle tests in double, its own BVH, and
+// spans from the signed crossings of the ray, where a ray through a shared edge or vertex counts
+// once (see the crossing rule in mesh.cpp).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "primitives/polymesh.h"
+#include "primitives/primitive.h"
+
+namespace csgrt {
+
+class Mesh final : public Primitive {
+ public:
+  // One signed crossing of the surface by the ray's line: +1 entering (d . n < 0), -1 leaving.
+  struct Crossing {
+    double t;
+    uint32_t face;
+    int sign;
+  };
+
+  // The mesh must be closed: every edge shared by exactly two triangles that use it in opposite
+  // directions. Triangles with a repeated vertex index are dropped (counted); a mesh oriented
+  // inward as a whole (negative volume) is flipped. Throws std::invalid_argument with a message
+  // naming the offending triangle or edge for indices out of range, non-finite vertices, open or
+  // non-manifold edges, inconsistent orientation, or no enclosed volume.
+  explicit Mesh(PolyMesh mesh);
+
+  const char* Name() const override { return "mesh"; }
+  Bounds3 Bounds() const override { return bounds_; }
+  void Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) const override;
+  bool Contains(const Vec3& p) const override;
+  Vec3 Normal(const Vec3& p, uint32_t face) const override;
+  std::string ToString() const override;
+
+  // All crossings of the ray's line with t in [range.min, range.max], sorted by t: the raw input
+  // of Spans, for tests. On a closed mesh the signs over the whole line sum to zero.
+  void Crossings(const Ray& r, TRange range, std::vector<Crossing>& out) const;
+
+  const PolyMesh& polymesh() const { return mesh_; }
+  size_t TriangleCount() const { return mesh_.triangles.size(); }
+  // Triangles with a repeated vertex index, dropped at construction.
+  size_t DroppedTriangles() const { return dropped_; }
+  // Triangles with distinct vertices but zero area: kept (the mesh needs them to stay closed);
+  // they take the normal of a neighbour.
+  size_t ZeroAreaTriangles() const { return zeroArea_; }
+  // True when the input was oriented inward and was flipped.
+  bool Reoriented() const { return reoriented_; }
+  size_t BvhNodeCount() const { return nodes_.size(); }
+
+  // How many Spans/Contains calls (process-wide) met more crossings than the inline buffer holds
+  // and used the heap: the one allocation path of a query. Tests check it stays 0.
+  static uint64_t HeapFallbacks() { return heapFallbacks_.load(std::memory_order_relaxed); }
+
+ private:
+  struct Node {
+    Vec3 lo, hi;
+    uint32_t first = 0;  // leaf: first index into order_; inner: index of the right child
+    uint32_t count = 0;  // leaf: triangle count; inner: 0 (left child follows this node)
+  };
+  template <class Sink>
+  void Traverse(const Ray& r, TRange range, Sink&& sink) const;
+  uint32_t Build(std::vector<Vec3>& centroids, uint32_t begin, uint32_t end, int depth);
+
+  PolyMesh mesh_;
+  std::vector<Vec3> normals_;
+  std::vector<Node> nodes_;
+  std::vector<uint32_t> order_;
+  Bounds3 bounds_;
+  double maxAbs_ = 0;  // largest |coordinate|: scales the BVH's conservative padding
+  size_t dropped_ = 0, zeroArea_ = 0;
+  bool reoriented_ = false;
+
+  static std::atomic<uint64_t> heapFallbacks_;
+};
+
+}  // namespace csgrt
