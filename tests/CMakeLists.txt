@@ -24,6 +24,11 @@ csgrt_test_dir(primitives csgrt::core)
 if(NOT CSGRT_SANITIZE)
   csgrt_test_dir(alloc csgrt::core)
 endif()
+# The renderer's suites: cameras, shading, images (render) and golden images (golden).
+if(TARGET csgrt_render)
+  csgrt_test_dir(render csgrt_render)
+  csgrt_test_dir(golden csgrt_render)
+endif()
 
 # Further suites register themselves in their own CMakeLists (render, reference, ...).
 file(GLOB extra CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)

@@ -1,0 +1,167 @@
+#include "render/image_io.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <OpenImageIO/imageio.h>
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+namespace csgrt {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+char g_liveTemp[4096] = {0};
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+uint8_t ToByte(double v, PixelEncoding enc) {
+  if (!(v > 0)) return 0;  // also NaN
+  if (v >= 1) return 255;
+  if (enc == PixelEncoding::kSrgb)
+    v = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+  return static_cast<uint8_t>(std::lround(v * 255));
+}
+
+}  // namespace
+
+bool ImageFormatFromPath(const std::string& path, ImageFormat* f) {
+  const std::string ext = Lower(fs::path(path).extension().string());
+  if (ext == ".png")
+    *f = ImageFormat::kPng;
+  else if (ext == ".exr")
+    *f = ImageFormat::kExr;
+  else if (ext == ".tga")
+    *f = ImageFormat::kTga;
+  else if (ext == ".jpg" || ext == ".jpeg")
+    *f = ImageFormat::kJpeg;
+  else
+    return false;
+  return true;
+}
+
+namespace {
+
+const char* OiioFormatName(ImageFormat f) {
+  switch (f) {
+    case ImageFormat::kPng:
+      return "png";
+    case ImageFormat::kExr:
+      return "openexr";
+    case ImageFormat::kTga:
+      return "targa";
+    case ImageFormat::kJpeg:
+      return "jpeg";
+  }
+  return "";
+}
+
+void WriteAs(const std::string& path, ImageFormat format, const Image& img, PixelEncoding enc) {
+  auto out = OIIO::ImageOutput::create(OiioFormatName(format));
+  if (!out) throw std::runtime_error(path + ": OpenImageIO cannot write " + OiioFormatName(format));
+  int channels = img.channels;
+  // JPEG and TGA have no one-channel float: widen grey to RGB for JPEG readers that expect it.
+  const bool widen = channels == 1 && format == ImageFormat::kJpeg;
+  if (widen) channels = 3;
+  const bool isFloat = IsFloatFormat(format);
+  OIIO::ImageSpec spec(img.width, img.height, channels,
+                       isFloat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  if (channels == 1) spec.channelnames = {isFloat ? "Z" : "Y"};
+  spec.attribute("oiio:ColorSpace", isFloat || enc == PixelEncoding::kLinear ? "Linear" : "sRGB");
+  spec.attribute("Software", "csgrt");
+  if (format == ImageFormat::kJpeg) spec.attribute("CompressionQuality", 95);
+  if (!out->open(path, spec)) throw std::runtime_error(path + ": cannot write: " + out->geterror());
+  bool ok;
+  const size_t n = static_cast<size_t>(img.width) * img.height;
+  if (isFloat) {
+    ok = out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data());
+  } else {
+    std::vector<uint8_t> bytes(n * channels);
+    for (size_t i = 0; i < n; ++i)
+      for (int c = 0; c < channels; ++c)
+        bytes[i * channels + c] = ToByte(img.pixels[i * img.channels + (widen ? 0 : c)], enc);
+    ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
+  }
+  const std::string err = ok ? std::string() : out->geterror();
+  if (!out->close() || !ok)
+    throw std::runtime_error(path + ": cannot write: " + (err.empty() ? out->geterror() : err));
+}
+
+}  // namespace
+
+void WriteImage(const std::string& path, const Image& img, PixelEncoding enc) {
+  ImageFormat f;
+  if (!ImageFormatFromPath(path, &f))
+    throw std::runtime_error(path + ": unknown image type (use .png, .exr, .tga, .jpg)");
+  WriteAs(path, f, img, enc);
+}
+
+Image ReadImage(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw std::runtime_error(path + ": cannot read: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  Image img(spec.width, spec.height, spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
+    throw std::runtime_error(path + ": cannot read: " + in->geterror());
+  in->close();
+  return img;
+}
+
+OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
+  if (!ImageFormatFromPath(path_, &format_))
+    throw std::invalid_argument(path_ +
+                                ": unknown image type (use .png, .exr, .tga, .jpg or .jpeg)");
+  const fs::path p(path_);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw std::invalid_argument(path_ + ": the output folder " + dir.string() + " does not exist");
+  if (fs::is_directory(p, ec)) throw std::invalid_argument(path_ + ": is a folder");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw std::invalid_argument(path_ + ": the output folder " + dir.string() + " is not writable");
+  // A hidden name beside the output that keeps its extension; the pid keeps concurrent renders
+  // to the same output from sharing it.
+  const std::string base = ".csgrt-" + std::to_string(::getpid()) + "-" + p.filename().string();
+  temp_ = (dir / base).string();
+  const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+  if (fd < 0)
+    throw std::invalid_argument(path_ + ": cannot create a file in " + dir.string() + ": " +
+                                std::strerror(errno));
+  ::close(fd);
+  live_ = true;
+  if (temp_.size() < sizeof(g_liveTemp)) std::memcpy(g_liveTemp, temp_.c_str(), temp_.size() + 1);
+}
+
+OutputFile::~OutputFile() { Discard(); }
+
+void OutputFile::Write(const Image& img, PixelEncoding enc) { WriteAs(temp_, format_, img, enc); }
+
+void OutputFile::Commit() {
+  std::error_code ec;
+  fs::rename(temp_, path_, ec);
+  if (ec) throw std::runtime_error(path_ + ": cannot rename the finished image: " + ec.message());
+  live_ = false;
+  g_liveTemp[0] = 0;
+}
+
+void OutputFile::Discard() {
+  if (!live_) return;
+  g_liveTemp[0] = 0;
+  ::unlink(temp_.c_str());
+  live_ = false;
+}
+
+const char* LiveTempPath() { return g_liveTemp[0] ? g_liveTemp : nullptr; }
+
+}  // namespace csgrt

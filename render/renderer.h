@@ -1,0 +1,88 @@
+// The render loop: tiles over TBB, stratified samples per pixel, one image per display mode.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "csg/tree.h"
+#include "render/camera.h"
+#include "render/scene.h"
+
+namespace csgrt {
+
+enum class RenderMode {
+  kColor,     // ambient + Lambert, shadows
+  kDistance,  // grey from white at near to black at far (or raw t): no normals, no shading
+  kNormal,    // world normal mapped (n + 1) / 2 to RGB
+  kId,        // a flat colour per surface (leaf, face): a deterministic debug view
+};
+const char* ToString(RenderMode m);
+bool ParseRenderMode(const std::string& s, RenderMode* m);
+
+// A float image, pixels row by row from the top, channels interleaved.
+struct Image {
+  int width = 0, height = 0, channels = 0;
+  std::vector<float> pixels;
+  Image() = default;
+  Image(int w, int h, int c)
+      : width(w), height(h), channels(c), pixels(static_cast<size_t>(w) * h * c, 0.0f) {}
+  float* At(int x, int y) { return &pixels[(static_cast<size_t>(y) * width + x) * channels]; }
+  const float* At(int x, int y) const {
+    return &pixels[(static_cast<size_t>(y) * width + x) * channels];
+  }
+};
+
+struct RenderSettings {
+  int width = 800, height = 600;
+  RenderMode mode = RenderMode::kColor;
+  int samples = 1;      // per pixel, stratified (SampleGrid)
+  bool shadows = true;  // only matters when the scene has lights
+  // Distance mode: write t itself (one channel, misses = +inf, one ray through each pixel
+  // centre) instead of the grey ramp; for float outputs such as EXR.
+  bool rawDistance = false;
+  // Distance mode's grey ramp; when not given, the range at which the camera sees the scene's
+  // finite bounds.
+  bool depthRangeGiven = false;
+  double depthNear = 0, depthFar = 1;
+  int threads = 0;  // 0: the machine's cores
+  int tileSize = 32;
+  // Optional: set to stop (checked per tile); counts finished tiles (for a progress bar).
+  const std::atomic<bool>* cancel = nullptr;
+  std::atomic<uint64_t>* tilesDone = nullptr;
+};
+
+struct RenderStats {
+  uint64_t primaryRays = 0, shadowRays = 0;
+  EvalCounters eval;
+  int samplesPerPixel = 1;
+  int threads = 0;
+  uint64_t tiles = 0;
+  double depthNear = 0, depthFar = 0;  // the ramp used (distance mode)
+  bool cancelled = false;
+};
+
+class Renderer {
+ public:
+  // Throws std::invalid_argument for bad settings or a degenerate camera.
+  Renderer(const Scene& scene, const CsgTree& tree, const RenderSettings& settings);
+
+  // Renders the whole image. On cancellation the image is incomplete and stats->cancelled set.
+  Image Render(RenderStats* stats = nullptr) const;
+
+  uint64_t TileCount() const;
+  const ViewCamera& camera() const { return camera_; }
+  // The distance ramp the renderer uses.
+  double depthNear() const { return near_; }
+  double depthFar() const { return far_; }
+
+ private:
+  const Scene& scene_;
+  const CsgTree& tree_;
+  RenderSettings settings_;
+  ViewCamera camera_;
+  double near_ = 0, far_ = 1;
+};
+
+}  // namespace csgrt

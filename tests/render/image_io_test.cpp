@@ -1,0 +1,169 @@
+// Image files: formats by extension, round trips, and the temporary-then-rename protocol.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "render/image_io.h"
+
+namespace csgrt {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TestDir(const std::string& name) {
+  const fs::path d = fs::path(CSGRT_BINARY_DIR) / "test-out" / "image_io" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+// Files in a folder other than the given ones: what a failed write could leave behind.
+std::vector<std::string> Listing(const fs::path& d) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(d)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+Image Gradient(int w, int h, int c) {
+  Image img(w, h, c);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int k = 0; k < c; ++k)
+        img.At(x, y)[k] = static_cast<float>((x + 3 * y + 7 * k) % 256) / 255;
+  return img;
+}
+
+TEST(ImageIo, FormatsByExtension) {
+  ImageFormat f;
+  EXPECT_TRUE(ImageFormatFromPath("a/b.png", &f));
+  EXPECT_EQ(f, ImageFormat::kPng);
+  EXPECT_TRUE(ImageFormatFromPath("x.EXR", &f));
+  EXPECT_EQ(f, ImageFormat::kExr);
+  EXPECT_TRUE(ImageFormatFromPath("x.tga", &f));
+  EXPECT_EQ(f, ImageFormat::kTga);
+  EXPECT_TRUE(ImageFormatFromPath("x.jpg", &f));
+  EXPECT_EQ(f, ImageFormat::kJpeg);
+  EXPECT_TRUE(ImageFormatFromPath("x.jpeg", &f));
+  EXPECT_FALSE(ImageFormatFromPath("x.bmpx", &f));
+  EXPECT_FALSE(ImageFormatFromPath("noextension", &f));
+  EXPECT_FALSE(ImageFormatFromPath("x.png.txt", &f));
+}
+
+TEST(ImageIo, LosslessRoundTrips) {
+  const fs::path d = TestDir("roundtrip");
+  for (const char* name : {"a.png", "a.tga"}) {
+    for (int channels : {1, 3}) {
+      const Image img = Gradient(37, 21, channels);
+      const std::string p = (d / (std::to_string(channels) + name)).string();
+      WriteImage(p, img, PixelEncoding::kLinear);
+      const Image back = ReadImage(p);
+      ASSERT_EQ(back.width, 37);
+      ASSERT_EQ(back.height, 21);
+      ASSERT_EQ(back.channels, channels) << p;
+      for (size_t i = 0; i < img.pixels.size(); ++i)
+        ASSERT_NEAR(back.pixels[i], img.pixels[i], 0.5 / 255) << p << " " << i;
+    }
+  }
+  // EXR keeps float32 exactly, +inf included (a raw distance view's misses).
+  Image z(5, 4, 1);
+  for (size_t i = 0; i < z.pixels.size(); ++i)
+    z.pixels[i] = 1.0f / 3 + static_cast<float>(i) * 1e3f;
+  z.pixels[7] = INFINITY;
+  const std::string p = (d / "z.exr").string();
+  WriteImage(p, z, PixelEncoding::kLinear);
+  const Image back = ReadImage(p);
+  ASSERT_EQ(back.channels, 1);
+  EXPECT_EQ(back.pixels, z.pixels);
+}
+
+TEST(ImageIo, SrgbEncodingOfColour) {
+  const fs::path d = TestDir("srgb");
+  Image img(2, 1, 3);
+  for (int k = 0; k < 3; ++k) {
+    img.At(0, 0)[k] = 0.5f;
+    img.At(1, 0)[k] = 0.002f;
+  }
+  WriteImage((d / "c.png").string(), img, PixelEncoding::kSrgb);
+  const Image back = ReadImage((d / "c.png").string());
+  // sRGB(0.5) = 0.7354, sRGB(0.002) = 12.92 * 0.002 (the linear toe).
+  EXPECT_NEAR(back.At(0, 0)[0], 0.7354, 0.5 / 255);
+  EXPECT_NEAR(back.At(1, 0)[0], 12.92 * 0.002, 0.5 / 255);
+}
+
+TEST(ImageIo, JpegIsClose) {
+  const fs::path d = TestDir("jpeg");
+  Image img(16, 16, 3);
+  for (float& v : img.pixels) v = 0.4f;
+  WriteImage((d / "a.jpg").string(), img, PixelEncoding::kLinear);
+  const Image back = ReadImage((d / "a.jpg").string());
+  for (float v : back.pixels) EXPECT_NEAR(v, 0.4, 3.0 / 255);
+}
+
+TEST(ImageIo, OutputFileWritesThroughATemporaryAndRenames) {
+  const fs::path d = TestDir("commit");
+  const fs::path out = d / "img.png";
+  { std::ofstream(out) << "earlier output"; }
+  const Image img = Gradient(8, 8, 3);
+  {
+    OutputFile f(out.string());
+    EXPECT_TRUE(fs::exists(f.tempPath()));
+    EXPECT_EQ(fs::path(f.tempPath()).parent_path(), d);
+    f.Write(img, PixelEncoding::kLinear);
+    EXPECT_EQ(Slurp(out), "earlier output");  // untouched until the rename
+    f.Commit();
+    EXPECT_FALSE(fs::exists(f.tempPath()));
+  }
+  EXPECT_EQ(Listing(d), std::vector<std::string>{"img.png"});
+  EXPECT_EQ(ReadImage(out.string()).width, 8);
+}
+
+TEST(ImageIo, AbandonedOutputKeepsTheEarlierFile) {
+  const fs::path d = TestDir("abandon");
+  const fs::path out = d / "img.exr";
+  { std::ofstream(out) << "earlier output"; }
+  {
+    OutputFile f(out.string());
+    f.Write(Gradient(4, 4, 3), PixelEncoding::kLinear);
+    // No Commit: an error or an interrupt came first.
+  }
+  EXPECT_EQ(Slurp(out), "earlier output");
+  EXPECT_EQ(Listing(d), std::vector<std::string>{"img.exr"});
+  {
+    OutputFile f(out.string());
+    EXPECT_STREQ(LiveTempPath(), f.tempPath().c_str());  // what a signal handler removes
+    f.Discard();
+    EXPECT_EQ(LiveTempPath(), nullptr);
+  }
+  EXPECT_EQ(Listing(d), std::vector<std::string>{"img.exr"});
+}
+
+TEST(ImageIo, BadOutputsAreRejectedBeforeRendering) {
+  const fs::path d = TestDir("bad");
+  EXPECT_THROW(OutputFile((d / "x.bmpx").string()), std::invalid_argument);
+  EXPECT_THROW(OutputFile((d / "missing" / "x.png").string()), std::invalid_argument);
+  fs::create_directories(d / "dir.png");
+  EXPECT_THROW(OutputFile((d / "dir.png").string()), std::invalid_argument);
+  // A read-only folder (root may write anywhere, so only as another user).
+  if (::geteuid() != 0) {
+    fs::create_directories(d / "ro");
+    fs::permissions(d / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+    EXPECT_THROW(OutputFile((d / "ro" / "x.png").string()), std::invalid_argument);
+    fs::permissions(d / "ro", fs::perms::owner_all);
+  }
+  fs::remove_all(d / "dir.png");
+  EXPECT_EQ(Listing(d).size(), fs::exists(d / "ro") ? 1u : 0u);
+}
+
+}  // namespace
+}  // namespace csgrt

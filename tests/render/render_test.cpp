@@ -1,0 +1,470 @@
+// The renderer: the seed's checks (disc, depth, inverse square, linearity), shadows without acne,
+// determinism across threads, and what each view leaves out.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <memory>
+#include <set>
+
+#include "golden/test_scenes.h"
+#include "render/renderer.h"
+#include "render/shading.h"
+
+namespace csgrt {
+namespace {
+
+using namespace testscenes;
+
+Image RenderImage(const Scene& scene, RenderMode mode, RenderSettings s = {},
+                  RenderStats* stats = nullptr) {
+  const CsgTree tree(*scene.root);
+  s.width = scene.width;
+  s.height = scene.height;
+  s.mode = mode;
+  return Renderer(scene, tree, s).Render(stats);
+}
+
+// The analytic first root of |o + t d - c| = r for unit d (t >= tmin), or inf.
+double SphereT(const Ray& r, const Vec3& c, double radius, double tmin) {
+  const Vec3 f = r.o - c;
+  const double b = f.dot(r.d);
+  const double disc = b * b - (f.squaredNorm() - radius * radius);
+  if (disc < 0) return kInf;
+  const double s = std::sqrt(disc);
+  if (-b - s >= tmin) return -b - s;
+  if (-b + s >= tmin) return -b + s;
+  return kInf;
+}
+
+TEST(Render, OrthographicSphereIsADiscOfTheRightRadius) {
+  // Radius 1 in a view 4 units high at 200 px: 50 px radius.
+  const Scene scene = OrthoSphere(1.0, 4.0, 200);
+  RenderSettings s;
+  s.rawDistance = true;
+  const Image img = RenderImage(scene, RenderMode::kDistance, s);
+  const double pxRadius = 1.0 / (4.0 / 200);
+  int count = 0;
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 200; ++x) {
+      const bool hit = std::isfinite(img.At(x, y)[0]);
+      count += hit;
+      // The pixel centre's distance from the disc's centre decides, except within rounding of
+      // the rim (a relative 1e-9 of the radius).
+      const double d = std::hypot(x + 0.5 - 100, y + 0.5 - 100);
+      if (std::abs(d - pxRadius) > 1e-9 * pxRadius) {
+        EXPECT_EQ(hit, d < pxRadius) << x << "," << y;
+      }
+    }
+  // The area, pi r^2 pixels, within the lattice-count error (well under one perimeter's worth).
+  EXPECT_NEAR(count, kPi * pxRadius * pxRadius, 0.1 * 2 * kPi * pxRadius);
+}
+
+TEST(Render, DepthEqualsTheAnalyticDistance) {
+  Scene scene;
+  scene.camera = LookAt(Vec3(0.3, 0.2, 6), Vec3(0, 0, 0), 30);
+  scene.width = 64;
+  scene.height = 48;
+  const Vec3 c(0.1, -0.2, 0.3);
+  const double radius = 1.2;
+  scene.root = SphereNode(c, radius);
+  RenderSettings s;
+  s.rawDistance = true;
+  s.samples = 9;  // ignored by the raw view: one ray through each centre
+  const Image img = RenderImage(scene, RenderMode::kDistance, s);
+  const ViewCamera cam(scene.camera, 64, 48);
+  int hits = 0;
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const double expected = SphereT(cam.Generate(x + 0.5, y + 0.5), c, radius, 0);
+      const double got = img.At(x, y)[0];
+      if (std::isinf(expected)) {
+        EXPECT_TRUE(std::isinf(got) && got > 0) << x << "," << y;
+      } else {
+        ++hits;
+        // float32 output: a relative 2^-23 (plus the double computations, far smaller).
+        EXPECT_NEAR(got, expected, 2 * 0x1.0p-24 * expected) << x << "," << y;
+      }
+    }
+  EXPECT_GT(hits, 100);
+}
+
+TEST(Render, DepthGreyRampAndInsideCamera) {
+  // A camera inside a big sphere sees its inner wall at distance R from the centre.
+  Scene scene;
+  scene.camera = LookAt(Vec3(0, 0, 0), Vec3(0, 0, -1), 60);
+  scene.width = scene.height = 16;
+  scene.root = SphereNode(Vec3::Zero(), 3.0);
+  RenderSettings s;
+  s.depthRangeGiven = true;
+  s.depthNear = 1;
+  s.depthFar = 5;
+  const Image grey = RenderImage(scene, RenderMode::kDistance, s);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) EXPECT_NEAR(grey.At(x, y)[0], (5.0 - 3.0) / (5 - 1), 1e-6);
+  s.rawDistance = true;
+  const Image raw = RenderImage(scene, RenderMode::kDistance, s);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) EXPECT_NEAR(raw.At(x, y)[0], 3.0, 3 * 0x1.0p-23);
+}
+
+TEST(Render, OrthographicCountsHitsBehindTheEye) {
+  // The eye at the sphere's centre: with tmin = -inf the front surface is at t = -r.
+  Scene scene = OrthoSphere(1.0, 4.0, 8);
+  scene.camera.eye = Vec3::Zero();
+  RenderSettings s;
+  s.rawDistance = true;
+  const Image img = RenderImage(scene, RenderMode::kDistance, s);
+  const ViewCamera cam(scene.camera, 8, 8);
+  const double expected = SphereT(cam.Generate(4.5, 4.5), Vec3::Zero(), 1.0, -kInf);
+  EXPECT_LT(expected, 0);
+  EXPECT_NEAR(img.At(4, 4)[0], expected, 1e-6);
+}
+
+// A flat wall facing +z at z = 0, lit along its normal by one point light at distance d, no
+// ambient: the centre pixel's radiance is kd * I / d^2.
+Vec3 WallRadiance(double d, bool shadows) {
+  Scene scene;
+  scene.camera = LookAt(Vec3(0, 0, 3), Vec3(0, 0, 0), 20);
+  scene.width = scene.height = 9;
+  scene.ambient = Vec3::Zero();
+  scene.lights.push_back(PointLight(Vec3(0, 0, d), Vec3(10, 20, 30)));
+  scene.root = BoxNode(Vec3(-5, -5, -1), Vec3(5, 5, 0));
+  RenderSettings s;
+  s.shadows = shadows;
+  const Image img = RenderImage(scene, RenderMode::kColor, s);
+  const float* p = img.At(4, 4);
+  return Vec3(p[0], p[1], p[2]);
+}
+
+TEST(Render, ALightTwiceAsFarGivesAQuarter) {
+  for (bool shadows : {false, true}) {
+    const Vec3 near = WallRadiance(2, shadows), far = WallRadiance(4, shadows);
+    const Vec3 kd = Material{}.diffuse;
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(near[c], kd[c] * 10 * (c + 1) / 4, 1e-5);
+      EXPECT_NEAR(far[c] / near[c], 0.25, 1e-6);
+    }
+  }
+}
+
+TEST(Render, AttenuationCoefficients) {
+  // I / (c + l r + q r^2) with (1, 2, 0) at r = 3: I / 7.
+  Scene scene;
+  scene.camera = LookAt(Vec3(0, 0, 3), Vec3(0, 0, 0), 20);
+  scene.width = scene.height = 9;
+  scene.ambient = Vec3::Zero();
+  Light l = PointLight(Vec3(0, 0, 3), Vec3(7, 7, 7));
+  l.attenuation = Vec3(1, 2, 0);
+  scene.lights.push_back(l);
+  scene.root = BoxNode(Vec3(-5, -5, -1), Vec3(5, 5, 0));
+  const Image img = RenderImage(scene, RenderMode::kColor);
+  EXPECT_NEAR(img.At(4, 4)[0], Material{}.diffuse[0] * 1.0, 1e-6);
+}
+
+TEST(Render, TwoLightsGiveTheSumOfEachImage) {
+  Scene base = Classic();
+  base.ambient = Vec3(0.1, 0.1, 0.1);
+  base.lights.clear();
+  const Light a = PointLight(Vec3(5, 8, 6), Vec3(120, 100, 80));
+  const Light b = DirectionalLight(Vec3(1, -0.5, -1), Vec3(0.3, 0.5, 0.7));
+  auto render = [&](std::vector<Light> lights) {
+    Scene s = Classic();
+    s.ambient = base.ambient;
+    s.lights = std::move(lights);
+    RenderSettings rs;
+    rs.samples = 4;
+    return RenderImage(s, RenderMode::kColor, rs);
+  };
+  const Image none = render({}), ia = render({a}), ib = render({b}), both = render({a, b});
+  double maxErr = 0, maxVal = 0;
+  for (size_t i = 0; i < both.pixels.size(); ++i) {
+    const double sum = ia.pixels[i] + ib.pixels[i] - none.pixels[i];  // ambient counted once
+    maxErr = std::max(maxErr, std::abs(both.pixels[i] - sum));
+    maxVal = std::max(maxVal, static_cast<double>(both.pixels[i]));
+  }
+  EXPECT_GT(maxVal, 0.5);
+  EXPECT_LT(maxErr, 4 * 0x1.0p-24 * maxVal);  // float rounding of the stored sums only
+}
+
+// Shadow rays from every visible hit point of a scene, toward each light and toward a few
+// more directions; a self-hit is a blocker on the ray's own leaf within a hair of the start.
+// (That hair, 1e-9 of the scene's size, only classifies outcomes for the test; the shadow rule
+// uses no tolerance. Real re-hits of a leaf, across a hole, are far longer.)
+struct SelfHitCount {
+  uint64_t rays = 0, selfHits = 0, blocked = 0;
+};
+template <class ShadowFn>
+SelfHitCount CountSelfHits(const Scene& scene, int w, int h, ShadowFn shadow) {
+  const CsgTree tree(*scene.root);
+  const ViewCamera cam(scene.camera, w, h);
+  TraceScratch s;
+  const double hair = 1e-9 * tree.Bounds().Scale();
+  std::vector<Vec3> dirs = {Vec3(1, 2, 3), Vec3(-2, 1, 0.5), Vec3(0.3, -1, 2), Vec3(0, 0, 1)};
+  for (const Light& l : scene.lights)
+    if (l.kind == Light::Kind::kDirectional) dirs.push_back(-l.direction);
+  SelfHitCount c;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Ray r = cam.Generate(x + 0.5, y + 0.5);
+      Boundary hit;
+      if (!FindVisibleHit(tree, r, cam.TMin(), s, &hit)) continue;
+      const Vec3 p = r.At(hit.t);
+      Vec3 n = tree.WorldNormal(r, hit);
+      if (n.dot(r.d) > 0) n = -n;
+      std::vector<std::pair<Vec3, double>> rays;
+      for (const Light& l : scene.lights)
+        if (l.kind == Light::Kind::kPoint) rays.push_back({l.position - p, 1.0});
+      for (const Vec3& d : dirs)
+        if (d.squaredNorm() > 0) rays.push_back({d, kInf});
+      for (const auto& [d, tl] : rays) {
+        if (!(n.dot(d) > 0)) continue;  // the renderer casts no shadow ray there
+        ++c.rays;
+        const ShadowResult res = shadow(tree, p, hit, d, tl, s);
+        c.blocked += res.blocked;
+        if (res.blocked && res.blocker.leaf == hit.leaf &&
+            std::abs(res.blocker.t) * d.norm() < hair)
+          ++c.selfHits;
+      }
+    }
+  return c;
+}
+
+ShadowResult RendererShadow(const CsgTree& tree, const Vec3& p, const Boundary& own, const Vec3& d,
+                            double tl, TraceScratch& s) {
+  return TraceShadow(tree, SurfaceLeaves(tree), p, own, d, tl, s);
+}
+
+// The naive test the rule replaces: spans over [0, t_light], any boundary in (0, t_light)
+// blocks. It must show self-hits, or the count above proves nothing.
+ShadowResult NaiveShadow(const CsgTree& tree, const Vec3& p, const Boundary&, const Vec3& d,
+                         double tl, TraceScratch& s) {
+  ShadowResult res;
+  tree.Spans(Ray{p, d}, TRange{0, tl}, s.spans, s.eval);
+  for (size_t k = 0; k < 2 * s.spans.size(); ++k) {
+    const Boundary& b = s.spans.BoundaryAt(k);
+    if (b.IsSurface() && b.t > 0 && b.t < tl) {
+      res.blocked = true;
+      res.blocker = b;
+      break;
+    }
+  }
+  return res;
+}
+
+TEST(Shadows, NoSelfHits) {
+  std::vector<std::pair<const char*, Scene>> scenes;
+  scenes.emplace_back("classic", Classic());
+  scenes.emplace_back("cube-minus-spheres", CubeMinusSpheres(60));
+  scenes.emplace_back("torus-floor", TorusOnFloor());
+  Scene far = Classic();  // far from the origin: rounding at 1e4 is 1e4 times coarser
+  far.root = Transformed(std::move(far.root), Transform::Translate(Vec3(1e4, -2e4, 3e4)));
+  far.camera.eye += Vec3(1e4, -2e4, 3e4);
+  far.lights[0].position += Vec3(1e4, -2e4, 3e4);
+  scenes.emplace_back("classic-far", std::move(far));
+  uint64_t naiveSelfHits = 0;
+  for (const auto& [name, scene] : scenes) {
+    const SelfHitCount c = CountSelfHits(scene, 120, 90, RendererShadow);
+    EXPECT_EQ(c.selfHits, 0u) << name;
+    EXPECT_GT(c.rays, 5000u) << name;
+    const SelfHitCount naive = CountSelfHits(scene, 120, 90, NaiveShadow);
+    naiveSelfHits += naive.selfHits;
+    std::printf("%-20s %llu shadow rays: %llu self-hits (naive test: %llu), %llu blocked\n", name,
+                static_cast<unsigned long long>(c.rays),
+                static_cast<unsigned long long>(c.selfHits),
+                static_cast<unsigned long long>(naive.selfHits),
+                static_cast<unsigned long long>(c.blocked));
+  }
+  EXPECT_GT(naiveSelfHits, 100u);  // the count can fail
+}
+
+TEST(Shadows, ASphereCastsAShadowOnTheFloor) {
+  Scene scene;
+  scene.camera = LookAt(Vec3(0, 6, 0.01), Vec3(0, 0, 0), 60);
+  scene.width = scene.height = 41;
+  scene.ambient = Vec3(0.05, 0.05, 0.05);
+  scene.lights.push_back(PointLight(Vec3(0, 4, 0), Vec3(16, 16, 16)));
+  scene.root = MakeUnion(Nodes(BoxNode(Vec3(-5, -1, -5), Vec3(5, 0, 5)),
+                               SphereNode(Vec3(0.0, 2, 0), 0.5), SphereNode(Vec3(3, 1, 0), 0.2)));
+  const CsgTree tree(*scene.root);
+  TraceScratch s;
+  const std::vector<uint32_t> surfaces = SurfaceLeaves(tree);
+  const Boundary floorTop{0, 0, 3, false};  // the box's +y face, leaf 0
+  const Vec3 light = scene.lights[0].position;
+  // Right under the sphere: blocked by it; far off to the side: lit.
+  const ShadowResult under =
+      TraceShadow(tree, surfaces, Vec3(0.1, 0, 0.1), floorTop, light - Vec3(0.1, 0, 0.1), 1, s);
+  EXPECT_TRUE(under.blocked);
+  EXPECT_EQ(under.blocker.leaf, 1u);
+  EXPECT_FALSE(
+      TraceShadow(tree, surfaces, Vec3(-3, 0, 2), floorTop, light - Vec3(-3, 0, 2), 1, s).blocked);
+  // A light below the occluder's far side does not see through it; one between does.
+  const Vec3 p(0, 0, 0);
+  EXPECT_TRUE(TraceShadow(tree, surfaces, p, floorTop, Vec3(0, 10, 0), kInf, s).blocked);
+  EXPECT_FALSE(TraceShadow(tree, surfaces, p, floorTop, Vec3(0, 1.2, 0), 1, s).blocked);
+  // The image: the centre (under the sphere) is in shadow, ambient only.
+  RenderSettings rs;
+  rs.width = rs.height = 41;
+  const Image img = Renderer(scene, tree, rs).Render();
+  // The camera above sees the floor beyond rho ~ 0.76 around the sphere; the sphere (r 0.5,
+  // 2 below the light) shadows the floor within rho = 4 tan(asin(1/4)) ~ 1.03 of the axis.
+  const ViewCamera cam(scene.camera, 41, 41);
+  int shadowed = 0, lit = 0;
+  for (int y = 0; y < 41; ++y)
+    for (int x = 0; x < 41; ++x) {
+      const Ray r = cam.Generate(x + 0.5, y + 0.5);
+      Boundary hit;
+      if (!FindVisibleHit(tree, r, 0, s, &hit) || hit.leaf != 0) continue;
+      const Vec3 q = r.At(hit.t);
+      const double rho = std::hypot(q.x(), q.z());
+      const float v = img.At(x, y)[0];
+      const double ambientOnly = 0.05 * Material{}.diffuse[0];
+      if (rho < 0.95) {
+        EXPECT_NEAR(v, ambientOnly, 1e-6) << x << "," << y;
+        ++shadowed;
+      } else if (rho > 1.1 && rho < 2.5) {  // the small sphere's shadow is further out
+        EXPECT_GT(v, 2 * ambientOnly) << x << "," << y;
+        ++lit;
+      }
+    }
+  EXPECT_GT(shadowed, 10);
+  EXPECT_GT(lit, 100);
+}
+
+TEST(Shadows, NoAcneOnALitSphere) {
+  // Every pixel of the sphere whose normal faces the light (by more than grazing) is lit:
+  // brighter than ambient by at least the light's kd * I cos / r^2 at that point.
+  for (const Vec3& center : {Vec3(0, 0, 0), Vec3(3e5, -1e5, 2e5)}) {
+    Scene scene;
+    scene.camera = LookAt(center + Vec3(0, 0, 5), center, 30);
+    scene.width = scene.height = 128;
+    scene.ambient = Vec3(0.05, 0.05, 0.05);
+    const Vec3 lightPos = center + Vec3(4, 3, 4);
+    scene.lights.push_back(PointLight(lightPos, Vec3(40, 40, 40)));
+    scene.root = SphereNode(center, 1.0);
+    const CsgTree tree(*scene.root);
+    RenderSettings rs;
+    rs.width = rs.height = 128;
+    const Image img = Renderer(scene, tree, rs).Render();
+    const ViewCamera cam(scene.camera, 128, 128);
+    TraceScratch s;
+    int litPixels = 0;
+    for (int y = 0; y < 128; ++y)
+      for (int x = 0; x < 128; ++x) {
+        const Ray r = cam.Generate(x + 0.5, y + 0.5);
+        const double t = SphereT(r, center, 1.0, 0);
+        if (!std::isfinite(t)) continue;
+        const Vec3 p = r.At(t);
+        const Vec3 n = (p - center).normalized();
+        const Vec3 l = lightPos - p;
+        const double cosine = n.dot(l.normalized());
+        if (cosine < 0.01) continue;
+        ++litPixels;
+        const double expected = 0.8 * (0.05 + 40 * cosine / l.squaredNorm());
+        EXPECT_NEAR(img.At(x, y)[0], expected, 1e-4 * expected) << x << "," << y;
+      }
+    EXPECT_GT(litPixels, 2000);
+  }
+}
+
+TEST(Render, DeterministicAcrossThreadCounts) {
+  const Scene scene = CubeMinusSpheres(40);
+  RenderSettings rs;
+  rs.samples = 4;
+  rs.tileSize = 16;
+  std::vector<Image> images;
+  for (int threads : {1, 2, 3}) {
+    rs.threads = threads;
+    images.push_back(RenderImage(scene, RenderMode::kColor, rs));
+  }
+  EXPECT_EQ(images[0].pixels, images[1].pixels);
+  EXPECT_EQ(images[0].pixels, images[2].pixels);
+}
+
+// A sphere that counts Normal() calls: the distance view must make none.
+class CountingSphere final : public Primitive {
+ public:
+  explicit CountingSphere(std::atomic<uint64_t>* normals) : s_(Vec3::Zero(), 1), n_(normals) {}
+  const char* Name() const override { return "sphere"; }
+  Bounds3 Bounds() const override { return s_.Bounds(); }
+  void Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) const override {
+    s_.Spans(r, range, leaf, out);
+  }
+  bool Contains(const Vec3& p) const override { return s_.Contains(p); }
+  Vec3 Normal(const Vec3& p, uint32_t face) const override {
+    n_->fetch_add(1);
+    return s_.Normal(p, face);
+  }
+  std::string ToString() const override { return "counting " + s_.ToString(); }
+
+ private:
+  Sphere s_;
+  std::atomic<uint64_t>* n_;
+};
+
+TEST(Render, DistanceViewComputesNoNormalsAndNoShadowRays) {
+  std::atomic<uint64_t> normals{0};
+  Scene scene;
+  scene.camera = LookAt(Vec3(0, 0, 4), Vec3::Zero(), 40);
+  scene.width = scene.height = 32;
+  scene.lights.push_back(PointLight(Vec3(2, 2, 2), Vec3(10, 10, 10)));
+  scene.root = MakePrimitive(std::make_shared<CountingSphere>(&normals));
+  RenderStats st;
+  RenderImage(scene, RenderMode::kDistance, {}, &st);
+  EXPECT_EQ(normals.load(), 0u);
+  EXPECT_EQ(st.shadowRays, 0u);
+  EXPECT_EQ(st.primaryRays, 32u * 32u);
+  RenderImage(scene, RenderMode::kColor, {}, &st);
+  EXPECT_GT(normals.load(), 100u);
+  EXPECT_GT(st.shadowRays, 100u);
+  RenderSettings noShadows;
+  noShadows.shadows = false;
+  RenderImage(scene, RenderMode::kColor, noShadows, &st);
+  EXPECT_EQ(st.shadowRays, 0u);
+}
+
+TEST(Render, NormalAndIdViews) {
+  const Scene scene = OrthoSphere(1.0, 2.5, 64);
+  const Image n = RenderImage(scene, RenderMode::kNormal);
+  // The centre faces the camera (+z): (0.5, 0.5, 1).
+  EXPECT_NEAR(n.At(32, 32)[0], 0.5, 0.02);
+  EXPECT_NEAR(n.At(32, 32)[1], 0.5, 0.02);
+  EXPECT_NEAR(n.At(32, 32)[2], 1.0, 1e-3);
+  EXPECT_EQ(n.At(0, 0)[0], 0);  // a miss is black
+  // The id view: one flat colour per surface, distinct for the classic's leaves.
+  const Scene classic = Classic();
+  const Image id = RenderImage(classic, RenderMode::kId);
+  std::set<std::array<float, 3>> colors;
+  for (int y = 0; y < id.height; ++y)
+    for (int x = 0; x < id.width; ++x) {
+      const float* p = id.At(x, y);
+      colors.insert({p[0], p[1], p[2]});
+    }
+  // Background + at least the box's faces, the sphere and the cylinders' walls that show.
+  EXPECT_GE(colors.size(), 6u);
+  EXPECT_LE(colors.size(), 1u + 6 + 1 + 3 * 3);
+}
+
+TEST(Render, CancelStopsEarly) {
+  const Scene scene = CubeMinusSpheres(20);
+  const CsgTree tree(*scene.root);
+  std::atomic<bool> cancel{true};
+  std::atomic<uint64_t> done{0};
+  RenderSettings rs;
+  rs.width = 96;
+  rs.height = 64;
+  rs.cancel = &cancel;
+  rs.tilesDone = &done;
+  RenderStats st;
+  Renderer(scene, tree, rs).Render(&st);
+  EXPECT_TRUE(st.cancelled);
+  EXPECT_EQ(done.load(), 0u);
+  cancel = false;
+  Renderer(scene, tree, rs).Render(&st);
+  EXPECT_FALSE(st.cancelled);
+  EXPECT_EQ(done.load(), Renderer(scene, tree, rs).TileCount());
+}
+
+}  // namespace
+}  // namespace csgrt
