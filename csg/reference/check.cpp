@@ -1,0 +1,481 @@
+#include "csg/reference/check.h"
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <map>
+#include <ostream>
+#include <random>
+#include <sstream>
+
+#include "csg/reference/plot_script.h"
+#include "csg/tree.h"
+
+namespace csgrt::reference {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// The t-window of r inside box b (empty when it misses).
+TRange Window(const Ray& r, const Bounds3& b) {
+  TRange w{-kInf, kInf};
+  for (int i = 0; i < 3; ++i) {
+    if (r.d[i] == 0) {
+      if (r.o[i] < b.lo[i] || r.o[i] > b.hi[i]) return TRange{1, 0};
+      continue;
+    }
+    double t0 = (b.lo[i] - r.o[i]) / r.d[i], t1 = (b.hi[i] - r.o[i]) / r.d[i];
+    if (t0 > t1) std::swap(t0, t1);
+    w.min = std::max(w.min, t0);
+    w.max = std::min(w.max, t1);
+  }
+  return w;
+}
+
+// World-space triangles of a scene's leaves, for "is this point within delta of a surface".
+struct Surfaces {
+  std::vector<std::array<Vec3, 3>> tris;
+
+  explicit Surfaces(const PolyScene& s) {
+    for (const PolyLeaf& l : s.leaves) {
+      const PolyMesh& m = l.mesh->polymesh();
+      for (const auto& t : m.triangles)
+        tris.push_back({l.worldFromObject.Point(m.vertices[t[0]]),
+                        l.worldFromObject.Point(m.vertices[t[1]]),
+                        l.worldFromObject.Point(m.vertices[t[2]])});
+    }
+  }
+
+  // Closest point on a triangle (Ericson, Real-Time Collision Detection 5.1.5).
+  static double Distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0 && d2 <= 0) return ap.norm();
+    const Vec3 bp = p - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0 && d4 <= d3) return bp.norm();
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + (d1 / (d1 - d3)) * ab)).norm();
+    const Vec3 cp = p - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0 && d5 <= d6) return cp.norm();
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + (d2 / (d2 - d6)) * ac)).norm();
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+      return (p - (b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b))).norm();
+    const double denom = 1 / (va + vb + vc);
+    return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
+  }
+
+  bool Within(const Vec3& p, double delta) const {
+    for (const auto& t : tris)
+      if (Distance(p, t[0], t[1], t[2]) <= delta) return true;
+    return false;
+  }
+};
+
+// Compare, with the ill-conditioned pieces (midpoint within delta of a leaf surface) excused.
+struct Comparer {
+  const Surfaces* surfaces;
+  double delta;
+  size_t excused = 0;
+
+  RayComparison operator()(const RaySpans& a, const RaySpans& b, const Ray& r) {
+    RayComparison c = Compare(a, b, r, delta);
+    if (!c.disagree) return c;
+    // Re-examine each over-tolerance piece: a ⊕ b = (a − b) ∪ (b − a).
+    c.disagree = false;
+    const double len = r.d.norm();
+    RaySpans pieces, other;
+    SetDifference(a, b, pieces);
+    SetDifference(b, a, other);
+    pieces.insert(pieces.end(), other.begin(), other.end());
+    for (const RaySpan& p : pieces) {
+      if ((p.tOut - p.tIn) * len <= delta / p.cosIn + delta / p.cosOut) continue;
+      if (surfaces->Within(r.At(0.5 * (p.tIn + p.tOut)), delta)) {
+        ++excused;
+        continue;
+      }
+      c.disagree = true;
+    }
+    return c;
+  }
+};
+
+double ConditionNumber(const Transform& t) {
+  const Mat3 m = t.Matrix().topLeftCorner<3, 3>(), inv = t.InverseMatrix().topLeftCorner<3, 3>();
+  return m.lpNorm<Eigen::Infinity>() * inv.lpNorm<Eigen::Infinity>();
+}
+
+// Statistics of one method against one reference over all rays.
+struct Tally {
+  size_t rays = 0, disagree = 0;
+  double maxPiece = 0, sumSymdiff = 0;
+  void Add(const RayComparison& c) {
+    ++rays;
+    disagree += c.disagree;
+    maxPiece = std::max(maxPiece, c.longestPiece);
+    sumSymdiff += c.symdiff;
+  }
+  double Mean() const { return rays ? sumSymdiff / double(rays) : 0; }
+};
+
+// csgrt's spans for every ray; the seconds cover compiling the tree and the queries.
+std::vector<RaySpans> CsgrtSpans(const Node& root, const std::vector<Ray>& rays,
+                                 const std::vector<TRange>& windows, double* seconds) {
+  const auto t0 = Clock::now();
+  CsgTree tree(root);
+  EvalScratch scratch;
+  std::vector<SpanList> lists(rays.size());
+  for (size_t i = 0; i < rays.size(); ++i) tree.Spans(rays[i], windows[i], lists[i], scratch);
+  *seconds += Since(t0);
+  std::vector<RaySpans> out(rays.size());
+  for (size_t i = 0; i < rays.size(); ++i) ToRaySpans(tree, rays[i], lists[i], out[i]);
+  return out;
+}
+
+}  // namespace
+
+bool CheckReport::PolyhedralAgrees() const {
+  for (const CheckRow& r : rows)
+    if (r.method == "csgrt-polyhedral" && r.disagreeingRays > 0) return false;
+  return true;
+}
+
+std::vector<Ray> MakeCheckRays(const std::vector<const PolyScene*>& scenes, const Bounds3& window,
+                               size_t count, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u01(0, 1);
+  std::normal_distribution<double> gauss;
+  auto randomDir = [&] {
+    Vec3 d;
+    do d = Vec3(gauss(rng), gauss(rng), gauss(rng));
+    while (!(d.norm() > 1e-3));
+    return d.normalized();
+  };
+  const Vec3 centre = window.Center();
+  const double far = window.Diagonal().norm();  // 2 radii: origins start outside the window
+  auto aimed = [&](const Vec3& target, const Vec3& d) { return Ray{target - far * d, d}; };
+
+  // Leaves with at least one triangle; edge neighbours for the silhouettes.
+  struct LeafRef {
+    const PolyLeaf* leaf;
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> edgeToTriangle;  // directed edge
+  };
+  std::vector<LeafRef> leaves;
+  for (const PolyScene* s : scenes)
+    for (const PolyLeaf& l : s->leaves) {
+      if (l.mesh->polymesh().triangles.empty()) continue;
+      LeafRef ref{&l, {}};
+      const auto& tris = l.mesh->polymesh().triangles;
+      for (uint32_t t = 0; t < tris.size(); ++t)
+        for (int k = 0; k < 3; ++k) ref.edgeToTriangle[{tris[t][k], tris[t][(k + 1) % 3]}] = t;
+      leaves.push_back(std::move(ref));
+    }
+
+  std::vector<Ray> rays;
+  rays.reserve(count);
+  size_t attempts = 0;
+  while (rays.size() < count && attempts++ < 20 * count + 100) {
+    const size_t kind = leaves.empty() ? 0 : rays.size() % 10;
+    if (kind < 5) {  // uniformly random through the window
+      const Vec3 target =
+          window.lo + Vec3(u01(rng), u01(rng), u01(rng)).cwiseProduct(window.Diagonal());
+      rays.push_back(aimed(target, randomDir()));
+      continue;
+    }
+    const LeafRef& ref = leaves[rng() % leaves.size()];
+    const PolyMesh& m = ref.leaf->mesh->polymesh();
+    const Transform& w = ref.leaf->worldFromObject;
+    const auto& tri = m.triangles[rng() % m.triangles.size()];
+    const int k = int(rng() % 3);
+    const Vec3 a = w.Point(m.vertices[tri[k]]), b = w.Point(m.vertices[tri[(k + 1) % 3]]),
+               c = w.Point(m.vertices[tri[(k + 2) % 3]]);
+    const Vec3 n1 = (b - a).cross(c - a).normalized();
+    const Vec3 onEdge = a + u01(rng) * (b - a);
+    Vec3 target, d;
+    switch (kind) {
+      case 5:  // through a vertex
+        target = a;
+        d = randomDir();
+        break;
+      case 6:  // through an edge
+        target = onEdge;
+        d = randomDir();
+        break;
+      case 7: {  // grazing the silhouette at an edge: perpendicular to it and to both normals' mean
+        target = onEdge;
+        auto it = ref.edgeToTriangle.find({tri[(k + 1) % 3], tri[k]});
+        Vec3 n2 = n1;
+        if (it != ref.edgeToTriangle.end()) {
+          const auto& t2 = m.triangles[it->second];
+          const Vec3 p0 = w.Point(m.vertices[t2[0]]), p1 = w.Point(m.vertices[t2[1]]),
+                     p2 = w.Point(m.vertices[t2[2]]);
+          n2 = (p1 - p0).cross(p2 - p0).normalized();
+        }
+        d = (b - a).cross(n1 + n2);
+        if (!(d.norm() > 0)) d = randomDir();
+        d = (rng() % 2 ? 1.0 : -1.0) * d.normalized();
+        break;
+      }
+      case 8: {  // lying in a face's plane
+        target = (a + b + c) / 3;
+        const Vec3 r = randomDir();
+        d = r - r.dot(n1) * n1;
+        if (!(d.norm() > 1e-6)) d = (b - a);
+        d.normalize();
+        break;
+      }
+      default: {  // along a coordinate axis exactly through a vertex
+        target = a;
+        d = Vec3::Zero();
+        d[int(rng() % 3)] = rng() % 2 ? 1 : -1;
+        break;
+      }
+    }
+    if (!window.Contains(target)) continue;  // e.g. a half-space's cut corners
+    rays.push_back(aimed(target, d));
+  }
+  (void)centre;
+  return rays;
+}
+
+CheckReport RunCheck(const Node& root, const CheckOptions& options, std::ostream* progress) {
+  CheckReport report;
+  auto say = [&](const std::string& s) {
+    if (progress) *progress << s << std::endl;
+  };
+
+  // The compared window: the scene's bounds (or, when unbounded, its bounded leaves'),
+  // enlarged so no surface lies on the window's faces.
+  double analyticSeconds = 0;
+  Bounds3 box;
+  {
+    CsgTree tree(root);
+    box = tree.Bounds();
+    if (!box.IsFinite()) {
+      box = Bounds3();
+      for (const CompiledLeaf& l : tree.Leaves())
+        if (l.worldBounds.IsFinite()) box.Extend(l.worldBounds);
+      if (!box.IsFinite() || box.Empty()) box = Bounds3(Vec3::Constant(-1), Vec3::Constant(1));
+    }
+    if (box.Empty()) box = Bounds3(Vec3::Constant(-1), Vec3::Constant(1));
+  }
+  const Vec3 pad = Vec3::Constant(0.05 * std::max(box.Diagonal().maxCoeff(), 1e-300));
+  report.window = Bounds3(box.lo - pad, box.hi + pad);
+
+  // Polyhedral scenes per level (timed: their cost goes to both csgrt-polyhedral and nef).
+  std::vector<PolyScene> scenes;
+  std::vector<double> tessSeconds;
+  for (int level : options.levels) {
+    const auto t0 = Clock::now();
+    scenes.push_back(Polyhedralize(root, level, LeafChoice::kOnSurface, report.window));
+    tessSeconds.push_back(Since(t0));
+  }
+  std::vector<const PolyScene*> sceneRefs;
+  for (const PolyScene& s : scenes) sceneRefs.push_back(&s);
+
+  double kappa = 1;
+  for (const PolyScene& s : scenes)
+    for (const PolyLeaf& l : s.leaves) kappa = std::max(kappa, ConditionNumber(l.worldFromObject));
+  const double radius = 0.5 * report.window.Diagonal().norm();
+  report.delta = 64 * kMachineEpsilon * kappa * (report.window.Center().norm() + 3 * radius);
+
+  const std::vector<Ray> rays = MakeCheckRays(sceneRefs, report.window, options.rays, options.seed);
+  std::vector<TRange> windows;
+  for (const Ray& r : rays) windows.push_back(Window(r, report.window));
+  say("check: " + std::to_string(rays.size()) + " rays in " + report.window.ToString());
+
+  const std::vector<RaySpans> analytic = CsgrtSpans(root, rays, windows, &analyticSeconds);
+  CheckRow analyticRow;
+  analyticRow.method = "csgrt-analytic";
+  analyticRow.seconds = analyticSeconds;
+  analyticRow.rays = rays.size();
+  analyticRow.comparedWith = "-";
+  analyticRow.tolerance = report.delta;
+
+  std::vector<CheckRow> polyRows, nefRows;
+  for (size_t li = 0; li < scenes.size(); ++li) {
+    const PolyScene& scene = scenes[li];
+    const int level = scene.level;
+    const Surfaces surfaces(scene);
+
+    CheckRow poly;
+    poly.method = "csgrt-polyhedral";
+    poly.level = level;
+    poly.facets = scene.Facets();
+    poly.rays = rays.size();
+    poly.deviation = scene.MaxDeviation();
+    poly.tolerance = report.delta;
+    poly.comparedWith = "nef";
+    poly.seconds = tessSeconds[li];
+    const NodePtr polyRoot = scene.ToNode();
+    const std::vector<RaySpans> polySpans = CsgrtSpans(*polyRoot, rays, windows, &poly.seconds);
+
+    CheckRow nef = poly;
+    nef.method = "nef";
+    nef.comparedWith = "csgrt-analytic";
+    nef.tolerance = report.delta + scene.MaxDeviation();
+    auto t0 = Clock::now();
+    const NefSolid solid(scene);
+    std::vector<RaySpans> nefSpans(rays.size());
+    for (size_t i = 0; i < rays.size(); ++i) solid.Spans(rays[i], windows[i], nefSpans[i]);
+    nef.seconds = tessSeconds[li] + Since(t0);
+    nef.resultFacets = solid.ResultFacets();
+
+    Comparer rounding{&surfaces, report.delta};
+    Comparer band{&surfaces, nef.tolerance};
+    Tally polyVsNef, nefVsAnalytic, polyVsAnalytic;
+    for (size_t i = 0; i < rays.size(); ++i) {
+      const RayComparison c = rounding(polySpans[i], nefSpans[i], rays[i]);
+      polyVsNef.Add(c);
+      if (c.disagree)
+        report.disagreements.push_back(
+            {"csgrt-polyhedral", "nef", level, rays[i], windows[i], polySpans[i], nefSpans[i]});
+      nefVsAnalytic.Add(band(nefSpans[i], analytic[i], rays[i]));
+      polyVsAnalytic.Add(Compare(polySpans[i], analytic[i], rays[i], nef.tolerance));
+    }
+    report.raysAlongFaces += rounding.excused;
+    poly.disagreeingRays = polyVsNef.disagree;
+    poly.maxEndpointError = polyVsNef.maxPiece;
+    poly.meanSymdiff = polyVsNef.Mean();
+    poly.maxErrorVsAnalytic = polyVsAnalytic.maxPiece;
+    poly.meanSymdiffVsAnalytic = polyVsAnalytic.Mean();
+    nef.disagreeingRays = nefVsAnalytic.disagree;
+    nef.maxEndpointError = nef.maxErrorVsAnalytic = nefVsAnalytic.maxPiece;
+    nef.meanSymdiff = nef.meanSymdiffVsAnalytic = nefVsAnalytic.Mean();
+    polyRows.push_back(poly);
+    nefRows.push_back(nef);
+    say("check: level " + std::to_string(level) + " done (" + std::to_string(poly.facets) +
+        " facets, nef " + std::to_string(nef.seconds) + " s)");
+  }
+
+  // The bracket: lower(L) <= exact <= upper(L) at the finest level, csgrt-polyhedral on both.
+  if (options.bracket && !options.levels.empty()) {
+    const int level = *std::max_element(options.levels.begin(), options.levels.end());
+    const PolyScene lower = Polyhedralize(root, level, LeafChoice::kLowerBracket, report.window);
+    const PolyScene upper = Polyhedralize(root, level, LeafChoice::kUpperBracket, report.window);
+    double unused = 0;
+    const std::vector<RaySpans> lo = CsgrtSpans(*lower.ToNode(), rays, windows, &unused);
+    const std::vector<RaySpans> hi = CsgrtSpans(*upper.ToNode(), rays, windows, &unused);
+    const Surfaces loSurfaces(lower), hiSurfaces(upper);
+    Comparer loCheck{&loSurfaces, report.delta}, hiCheck{&hiSurfaces, report.delta};
+    Tally t;
+    RaySpans outside;
+    for (size_t i = 0; i < rays.size(); ++i) {
+      // Violations: lower − analytic and analytic − upper; must be empty up to rounding.
+      SetDifference(lo[i], analytic[i], outside);
+      const RayComparison a = loCheck(outside, RaySpans{}, rays[i]);
+      SetDifference(analytic[i], hi[i], outside);
+      const RayComparison b = hiCheck(outside, RaySpans{}, rays[i]);
+      RayComparison both{a.symdiff + b.symdiff, std::max(a.longestPiece, b.longestPiece),
+                         a.disagree || b.disagree};
+      t.Add(both);
+      if (both.disagree)
+        report.disagreements.push_back(
+            {"csgrt-analytic", "bracket", level, rays[i], windows[i], analytic[i], lo[i]});
+    }
+    analyticRow.comparedWith = "bracket-L" + std::to_string(level);
+    analyticRow.level = -1;
+    analyticRow.disagreeingRays = t.disagree;
+    analyticRow.maxEndpointError = t.maxPiece;
+    analyticRow.meanSymdiff = t.Mean();
+  }
+
+  report.rows.push_back(analyticRow);
+  for (size_t i = 0; i < polyRows.size(); ++i) {
+    report.rows.push_back(polyRows[i]);
+    report.rows.push_back(nefRows[i]);
+  }
+  return report;
+}
+
+void PrintTable(const CheckReport& report, std::ostream& out) {
+  char line[512];
+  std::snprintf(line, sizeof line, "%-17s %5s %8s %9s %6s %8s %11s %11s %11s  %s\n", "method",
+                "level", "facets", "seconds", "rays", "disagree", "max_err", "mean_symdif",
+                "deviation", "compared with");
+  out << line;
+  for (const CheckRow& r : report.rows) {
+    const std::string level = r.level < 0 ? "-" : std::to_string(r.level);
+    std::snprintf(line, sizeof line, "%-17s %5s %8zu %9.4f %6zu %8zu %11.3e %11.3e %11.3e  %s\n",
+                  r.method.c_str(), level.c_str(), r.facets, r.seconds, r.rays, r.disagreeingRays,
+                  r.maxEndpointError, r.meanSymdiff, r.deviation, r.comparedWith.c_str());
+    out << line;
+  }
+  out << "rounding bound delta = " << std::setprecision(3) << report.delta
+      << " (world length); rays excused as running along a face: " << report.raysAlongFaces << "\n";
+}
+
+void WriteCsv(const CheckReport& report, std::ostream& out) {
+  out << "method,level,facets,seconds,rays,disagreeing_rays,max_endpoint_error,mean_symdiff,"
+         "compared_with,deviation,tolerance,max_error_vs_analytic,mean_symdiff_vs_analytic,"
+         "result_facets\n";
+  out << std::setprecision(6);
+  for (const CheckRow& r : report.rows)
+    out << r.method << ',' << (r.level < 0 ? std::string() : std::to_string(r.level)) << ','
+        << r.facets << ',' << r.seconds << ',' << r.rays << ',' << r.disagreeingRays << ','
+        << r.maxEndpointError << ',' << r.meanSymdiff << ',' << r.comparedWith << ',' << r.deviation
+        << ',' << r.tolerance << ',' << r.maxErrorVsAnalytic << ',' << r.meanSymdiffVsAnalytic
+        << ',' << r.resultFacets << '\n';
+}
+
+void WriteRays(const CheckReport& report, std::ostream& out) {
+  out << "# Disagreeing rays of csgrt check: replay with `csgrt spans SCENE < FILE` (each window "
+         "below)\n";
+  out << std::setprecision(17);
+  auto spans = [&](const RaySpans& s) {
+    std::ostringstream o;
+    o << std::setprecision(17) << s.size();
+    for (const RaySpan& x : s) o << ' ' << x.tIn << ' ' << x.tOut;
+    return o.str();
+  };
+  for (const DisagreeingRay& d : report.disagreements) {
+    out << "# " << d.method << " vs " << d.against << " level " << d.level << " window ["
+        << d.window.min << ", " << d.window.max << "]\n";
+    out << "#   " << d.method << ": " << spans(d.spans) << "\n";
+    out << "#   " << d.against << ": " << spans(d.reference) << "\n";
+    out << d.ray.o.x() << ' ' << d.ray.o.y() << ' ' << d.ray.o.z() << ' ' << d.ray.d.x() << ' '
+        << d.ray.d.y() << ' ' << d.ray.d.z() << "\n";
+  }
+}
+
+bool WritePlot(const std::string& csvPath, const std::string& pngPath, std::string* error) {
+  // Debian's python3-matplotlib belongs to /usr/bin/python3, not to a python3 first on PATH.
+  const char* python = "/usr/bin/python3";
+  if (std::FILE* f = std::fopen(python, "r"))
+    std::fclose(f);
+  else
+    python = "python3";
+  auto quote = [](const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  };
+  const std::string cmd =
+      std::string(python) + " - " + quote(csvPath) + " " + quote(pngPath) + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "w");
+  if (!p) {
+    if (error) *error = "cannot run " + std::string(python);
+    return false;
+  }
+  std::fputs(kPlotScript, p);
+  const int status = pclose(p);
+  if (status != 0) {
+    if (error)
+      *error =
+          std::string(python) + " with matplotlib failed (status " + std::to_string(status) + ")";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace csgrt::reference
