@@ -1,0 +1,210 @@
+#!/usr/bin/env python3
+"""Whole-render benchmark: the same scenes rendered by csgrt and by POV-Ray, side by side.
+
+    python3 tests/bench/run_render_bench.py --csgrt build/csgrt [--runs 5] [--threads 2]
+                                            [--markdown tests/bench/RESULTS.md]
+
+Each scene (tests/bench/scenes/NAME.json and NAME.pov, written by gen_scenes.py) is rendered at
+1920x1080 with one point light and shadows, no antialiasing, by `csgrt render --threads T` and by
+`povray +WT<T> -A +Q9`, alternating the two renderers run by run so both see the same machine
+load. Times are whole runs (start-up, parsing, rendering, writing the PNG: what a user waits
+for), measured around the process; peak memory is the maximum resident set size reported by
+/usr/bin/time -v. The table shows medians over the runs; csgrt's Mrays/s is its render phase's
+(primary + shadow rays) as printed by --stats.
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+SCENES = ["classic", "cube_minus_300_spheres", "cube_minus_3000_spheres", "menger_3",
+          "union_10000_spheres"]
+WIDTH, HEIGHT = 1920, 1080
+
+
+def strip_comments(text):
+    # // and /* */ outside strings (the scene files have no string containing them).
+    text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+    return re.sub(r"//[^\n]*", "", text)
+
+
+def count_primitives(path):
+    with open(path) as f:
+        doc = json.loads(strip_comments(f.read()))
+    ops = ("union", "intersection", "difference")
+
+    def walk(n):
+        for k in ops:
+            if k in n:
+                return sum(walk(c) for c in n[k])
+        return 1
+
+    return walk(doc["scene"])
+
+
+def timed(cmd, env=None):
+    """Runs cmd under /usr/bin/time -v; returns (wall seconds, peak RSS in MB, stderr text)."""
+    full = ["/usr/bin/time", "-v"] + cmd
+    t0 = time.perf_counter()
+    p = subprocess.run(full, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        sys.stderr.write(p.stdout + p.stderr)
+        raise SystemExit("failed (%d): %s" % (p.returncode, " ".join(cmd)))
+    m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr)
+    rss = int(m.group(1)) / 1024.0 if m else float("nan")
+    return wall, rss, p.stderr
+
+
+def machine():
+    model = platform.processor() or "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    mem = ""
+    try:
+        with open("/proc/meminfo") as f:
+            kb = int(f.readline().split()[1])
+            mem = ", %.0f GB RAM" % (kb / 1024 / 1024)
+    except (OSError, ValueError, IndexError):
+        pass
+    return "%s, %d cores%s, %s %s" % (model, os.cpu_count() or 0, mem, platform.system(),
+                                        platform.release())
+
+
+def version(cmd):
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        for line in p.stdout.splitlines():
+            if line.strip() and "configuration file" not in line:
+                return line.strip()
+    except OSError:
+        pass
+    return "unknown"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--csgrt", default=os.path.join(ROOT, "build", "csgrt"))
+    ap.add_argument("--povray", default="povray")
+    ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--scenes", nargs="*", default=SCENES)
+    ap.add_argument("--markdown", help="write the table (with date and machine) to this file")
+    ap.add_argument("--keep", help="keep the rendered images in this folder")
+    args = ap.parse_args()
+
+    out_dir = args.keep or tempfile.mkdtemp(prefix="csgrt-bench-")
+    os.makedirs(out_dir, exist_ok=True)
+    scene_dir = os.path.join(HERE, "scenes")
+    load_before = os.getloadavg()
+    started = datetime.datetime.now()
+    rows = []
+    for name in args.scenes:
+        js = os.path.join(scene_dir, name + ".json")
+        pov = os.path.join(scene_dir, name + ".pov")
+        prims = count_primitives(js)
+        c_out = os.path.join(out_dir, name + ".csgrt.png")
+        p_out = os.path.join(out_dir, name + ".povray.png")
+        c_cmd = [args.csgrt, "render", js, "-o", c_out, "--threads", str(args.threads),
+                 "--imgsize", "%d,%d" % (WIDTH, HEIGHT), "--samples", "1", "--stats"]
+        p_cmd = [args.povray, "+I" + pov, "+O" + p_out, "+W%d" % WIDTH, "+H%d" % HEIGHT,
+                 "+WT%d" % args.threads, "-A", "+Q9", "-D", "+FN"]
+        c_times, c_rss, c_mrays, p_times, p_rss = [], [], [], [], []
+        for run in range(args.runs):
+            wall, rss, err = timed(c_cmd)
+            c_times.append(wall)
+            c_rss.append(rss)
+            m = re.search(r"rays\s+(\d+) primary, (\d+) shadow", err)
+            r = re.search(r"render ([0-9.]+) s", err)
+            if m and r and float(r.group(1)) > 0:
+                c_mrays.append((int(m.group(1)) + int(m.group(2))) / float(r.group(1)) * 1e-6)
+            wall, rss, _ = timed(p_cmd)
+            p_times.append(wall)
+            p_rss.append(rss)
+            sys.stderr.write("%-26s run %d/%d: csgrt %.3f s, POV-Ray %.3f s\n" %
+                             (name, run + 1, args.runs, c_times[-1], p_times[-1]))
+        c = statistics.median(c_times)
+        p = statistics.median(p_times)
+        rows.append(dict(scene=name, prims=prims, csgrt=c, povray=p, ratio=p / c,
+                         mrays=statistics.median(c_mrays) if c_mrays else float("nan"),
+                         c_rss=max(c_rss), p_rss=max(p_rss), c_min=min(c_times),
+                         c_max=max(c_times), p_min=min(p_times), p_max=max(p_times)))
+    load_after = os.getloadavg()
+
+    lines = [
+        "| scene | primitives | csgrt s | POV-Ray s | ratio | csgrt Mrays/s | csgrt peak MB "
+        "| POV-Ray peak MB |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        lines.append("| %s | %d | %.3f | %.3f | %.1fx | %.1f | %.0f | %.0f |" %
+                     (r["scene"], r["prims"], r["csgrt"], r["povray"], r["ratio"], r["mrays"],
+                      r["c_rss"], r["p_rss"]))
+    table = "\n".join(lines)
+
+    byname = {r["scene"]: r for r in rows}
+    checks = []
+    if "classic" in byname:
+        checks.append(("classic >= 15x faster than POV-Ray", byname["classic"]["ratio"] >= 15,
+                       "%.1fx" % byname["classic"]["ratio"]))
+    if "cube_minus_300_spheres" in byname:
+        r = byname["cube_minus_300_spheres"]
+        checks.append(("cube minus 300 spheres >= 50x faster", r["ratio"] >= 50,
+                       "%.1fx" % r["ratio"]))
+        if "cube_minus_3000_spheres" in byname:
+            k = byname["cube_minus_3000_spheres"]["csgrt"] / r["csgrt"]
+            checks.append(("cube minus 3000 spheres <= 2x the time of 300", k <= 2,
+                           "%.2fx" % k))
+    if rows:
+        worst = max(r["c_rss"] for r in rows)
+        checks.append(("csgrt peak memory < 200 MB on every scene", worst < 200,
+                       "%.0f MB at most" % worst))
+    check_lines = ["- %s: %s (%s)" % (what, "met" if ok else "NOT met", val)
+                   for what, ok, val in checks]
+
+    print(table)
+    print()
+    print("\n".join(check_lines))
+
+    if args.markdown:
+        spread = "\n".join(
+            "| %s | %.3f .. %.3f | %.3f .. %.3f |" % (r["scene"], r["c_min"], r["c_max"],
+                                                     r["p_min"], r["p_max"]) for r in rows)
+        with open(args.markdown, "w") as f:
+            f.write("# Whole-render benchmark: csgrt vs POV-Ray\n\n")
+            f.write("Measured %s on %s.\n\n" % (started.strftime("%Y-%m-%d %H:%M"), machine()))
+            f.write("%s; %s. %dx%d, one point light with shadows, one sample per pixel, "
+                    "%d threads, median of %d runs each, the two renderers alternating. Load "
+                    "average %.2f before, %.2f after.\n\n" %
+                    (version([args.csgrt, "--version"]), version([args.povray, "--version"]),
+                     WIDTH, HEIGHT, args.threads, args.runs, load_before[0], load_after[0]))
+            f.write(table + "\n\n")
+            f.write("Times are whole runs (start-up, parsing, rendering, writing the PNG), as a "
+                    "user waits for them. Mrays/s is csgrt's render phase (primary + shadow "
+                    "rays); peak memory is the maximum resident set size (/usr/bin/time -v).\n\n")
+            f.write("Targets:\n\n" + "\n".join(check_lines) + "\n\n")
+            f.write("Spread (min .. max seconds):\n\n| scene | csgrt | POV-Ray |\n|---|---|---|\n"
+                    + spread + "\n\n")
+            f.write("Reproduce: `python3 tests/bench/run_render_bench.py --csgrt build/csgrt "
+                    "--runs %d --threads %d --markdown tests/bench/RESULTS.md` (scenes: "
+                    "`python3 tests/bench/gen_scenes.py`).\n" % (args.runs, args.threads))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
