@@ -1,0 +1,119 @@
+// The laws of the span algebra on random lists (endpoints on a coarse grid, so ties are
+// common): associativity, idempotence, A - B = A n not B, De Morgan, complement involution.
+// Lists compare by their boundaries' t (the representation is canonical: sorted, fused, no
+// zero-length spans, so equal sets give equal lists).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "csg/span.h"
+
+namespace csgrt {
+namespace {
+
+SpanList RandomList(std::mt19937_64& rng, uint32_t leaf) {
+  std::uniform_int_distribution<int> count(0, 5), step(1, 4), start(-8, 2);
+  SpanList l;
+  int t = start(rng);
+  const int n = count(rng);
+  for (int i = 0; i < n; ++i) {
+    const int a = t, b = t + step(rng);
+    l.Append(Boundary{double(a), leaf, 0}, Boundary{double(b), leaf, 0});
+    t = b + step(rng) - 1;
+  }
+  return l;
+}
+
+::testing::AssertionResult SameSet(const SpanList& a, const SpanList& b) {
+  bool same = a.size() == b.size();
+  for (size_t k = 0; same && k < 2 * a.size(); ++k) same = a.BoundaryAt(k).t == b.BoundaryAt(k).t;
+  if (same) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << a.ToString() << " vs " << b.ToString();
+}
+
+TEST(SpanLaws, OnRandomLists) {
+  const uint64_t seed = 0x1a3;
+  std::mt19937_64 rng(seed);
+  const TRange whole{-kInf, kInf};
+  SpanList x, y, t1, t2, ca, cb;
+  for (int it = 0; it < 20000; ++it) {
+    const SpanList a = RandomList(rng, 1), b = RandomList(rng, 2), c = RandomList(rng, 3);
+    const std::string where = "seed " + std::to_string(seed) + " iteration " + std::to_string(it);
+    // Associativity of union and intersection.
+    Union(a, b, t1);
+    Union(t1, c, x);
+    Union(b, c, t2);
+    Union(a, t2, y);
+    ASSERT_TRUE(SameSet(x, y)) << "(A u B) u C; " << where;
+    Intersection(a, b, t1);
+    Intersection(t1, c, x);
+    Intersection(b, c, t2);
+    Intersection(a, t2, y);
+    ASSERT_TRUE(SameSet(x, y)) << "(A n B) n C; " << where;
+    // Commutativity.
+    Union(a, b, x);
+    Union(b, a, y);
+    ASSERT_TRUE(SameSet(x, y)) << "A u B; " << where;
+    Intersection(a, b, x);
+    Intersection(b, a, y);
+    ASSERT_TRUE(SameSet(x, y)) << "A n B; " << where;
+    // Idempotence.
+    Union(a, a, x);
+    ASSERT_TRUE(SameSet(x, a)) << "A u A; " << where;
+    Intersection(a, a, x);
+    ASSERT_TRUE(SameSet(x, a)) << "A n A; " << where;
+    // A - B = A n not B, in a finite window and on the whole line.
+    for (TRange range : {whole, TRange{-3, 5}}) {
+      SpanList ac = a;
+      ac.Clip(range);
+      Difference(ac, b, x);
+      Complement(b, range, cb);
+      Intersection(ac, cb, y);
+      ASSERT_TRUE(SameSet(x, y)) << "A - B; " << where;
+    }
+    // De Morgan, both forms, and the complement's involution.
+    Complement(a, whole, ca);
+    Complement(b, whole, cb);
+    Union(a, b, t1);
+    Complement(t1, whole, x);
+    Intersection(ca, cb, y);
+    ASSERT_TRUE(SameSet(x, y)) << "not(A u B); " << where;
+    Intersection(a, b, t1);
+    Complement(t1, whole, x);
+    Union(ca, cb, y);
+    ASSERT_TRUE(SameSet(x, y)) << "not(A n B); " << where;
+    Complement(ca, whole, x);
+    ASSERT_TRUE(SameSet(x, a)) << "not not A; " << where;
+    // Distributivity of intersection over union.
+    Union(b, c, t1);
+    Intersection(a, t1, x);
+    Intersection(a, b, t1);
+    Intersection(a, c, t2);
+    Union(t1, t2, y);
+    ASSERT_TRUE(SameSet(x, y)) << "A n (B u C); " << where;
+  }
+}
+
+TEST(SpanLaws, NAryUnionEqualsPairwise) {
+  std::mt19937_64 rng(0x1a4);
+  std::vector<UnionEvent> events;
+  SpanList all, acc, tmp;
+  for (int it = 0; it < 5000; ++it) {
+    std::vector<SpanList> lists;
+    const int n = std::uniform_int_distribution<int>(1, 6)(rng);
+    for (int i = 0; i < n; ++i) lists.push_back(RandomList(rng, i));
+    std::vector<const SpanList*> ptrs;
+    for (const SpanList& l : lists) ptrs.push_back(&l);
+    UnionAll(ptrs.data(), ptrs.size(), all, events);
+    acc.clear();
+    for (const SpanList& l : lists) {
+      Union(acc, l, tmp);
+      std::swap(acc, tmp);
+    }
+    ASSERT_TRUE(all.IsValid());
+    ASSERT_TRUE(SameSet(all, acc)) << "seed 0x1a4 iteration " << it;
+  }
+}
+
+}  // namespace
+}  // namespace csgrt
