@@ -266,7 +266,7 @@ TEST(MeshIo, FilesAndSolidsReportAsInputErrors) {
 TEST(MeshIo, ExampleMeshesAreSolids) {
   for (const char* name : {"icosphere.off", "cube.stl", "lowpoly_blob.obj"}) {
     const std::string path = std::string(CSGRT_SOURCE_DIR) + "/examples/meshes/" + name;
-    if (!std::filesystem::exists(path)) continue;
+    ASSERT_TRUE(std::filesystem::exists(path)) << path;
     const auto m = LoadSolidMesh(path);
     EXPECT_GT(m->TriangleCount(), 0u) << name;
     EXPECT_FALSE(m->Reoriented()) << name;
