@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "primitives/sphere.h"
+#include "property_check.h"
 
 namespace csgrt {
 namespace {
@@ -494,6 +495,15 @@ TEST(MeshRandom, NoLeaksOver100kRays) {
   EXPECT_EQ(badGap, 0);
   EXPECT_EQ(badOracle, 0);
   EXPECT_EQ(Mesh::HeapFallbacks(), fallbacksBefore) << "an ordinary ray used the heap";
+}
+
+// The shared property check (random rays and ranges, and as a transformed, mirrored tree leaf).
+TEST(MeshProperty, RandomRaysAndTransforms) {
+  EXPECT_TRUE(testing::CheckSolidPrimitive(Mesh(BumpySphere(2, 5)), 21));
+  EXPECT_TRUE(testing::CheckSolidPrimitive(Mesh(Cube(Vec3(-1, 0, 2), Vec3(1, 3, 2.5))), 22));
+  PolyMesh inner = Icosphere(1, 0.5);
+  for (auto& t : inner.triangles) std::swap(t[1], t[2]);
+  EXPECT_TRUE(testing::CheckSolidPrimitive(Mesh(Concat({Icosphere(2, 1.0), inner})), 23));
 }
 
 // More crossings than the inline buffer: still right, and the fallback is counted.
