@@ -54,7 +54,8 @@ void Bvh::Traverse(const Ray& r, TRange* range, Visit&& visit) const {
   Entry stack[128];
   int sp = 0;
   double t0, t1;
-  if (!nodes_[0].bounds.IntersectP(r, *range, &t0, &t1)) return;
+  const Vec3 invDir = r.d.cwiseInverse();  // once per query, not per box
+  if (!nodes_[0].bounds.IntersectP(r, invDir, *range, &t0, &t1)) return;
   stack[sp++] = {0, t0};
   while (sp > 0) {
     const Entry e = stack[--sp];
@@ -68,8 +69,8 @@ void Bvh::Traverse(const Ray& r, TRange* range, Visit&& visit) const {
     // Push the far child first so the near one is visited first.
     const uint32_t left = e.node + 1, right = n.first;
     double la, lb, ra, rb;
-    const bool hl = nodes_[left].bounds.IntersectP(r, *range, &la, &lb);
-    const bool hr = nodes_[right].bounds.IntersectP(r, *range, &ra, &rb);
+    const bool hl = nodes_[left].bounds.IntersectP(r, invDir, *range, &la, &lb);
+    const bool hr = nodes_[right].bounds.IntersectP(r, invDir, *range, &ra, &rb);
     if (hl && hr) {
       if (la <= ra) {
         stack[sp++] = {right, ra};

@@ -209,6 +209,7 @@ void CsgTree::Spans(const Ray& r, TRange range, SpanList& out, EvalScratch& s) c
   out.clear();
   if (root_ < 0 || !r.IsValid() || std::isnan(range.min) || std::isnan(range.max) || range.Empty())
     return;
+  s.invDir = r.d.cwiseInverse();
   Eval(root_, r, range, out, s, 0);
 }
 
@@ -228,7 +229,7 @@ void CsgTree::Eval(int32_t node, const Ray& r, TRange range, SpanList& out, Eval
   ++s.counters.nodesVisited;
   out.clear();
   // A node whose bounds the ray misses is not evaluated.
-  if (!n.bounds.IntersectP(r, range, nullptr, nullptr)) {
+  if (!n.bounds.IntersectP(r, s.invDir, range, nullptr, nullptr)) {
     ++s.counters.boundsCulled;
     return;
   }
@@ -358,7 +359,7 @@ bool CsgTree::FirstIn(int32_t node, const Ray& r, TRange range, Boundary* b, Eva
   switch (n.kind) {
     case NodeKind::kPrimitive: {
       ++s.counters.nodesVisited;
-      if (!n.bounds.IntersectP(r, range, nullptr, nullptr)) {
+      if (!n.bounds.IntersectP(r, s.invDir, range, nullptr, nullptr)) {
         ++s.counters.boundsCulled;
         return false;
       }
@@ -372,7 +373,7 @@ bool CsgTree::FirstIn(int32_t node, const Ray& r, TRange range, Boundary* b, Eva
 
     case NodeKind::kUnion: {
       ++s.counters.nodesVisited;
-      if (!n.bounds.IntersectP(r, range, nullptr, nullptr)) {
+      if (!n.bounds.IntersectP(r, s.invDir, range, nullptr, nullptr)) {
         ++s.counters.boundsCulled;
         return false;
       }
@@ -411,7 +412,7 @@ bool CsgTree::FirstIn(int32_t node, const Ray& r, TRange range, Boundary* b, Eva
 
     case NodeKind::kDifference: {
       ++s.counters.nodesVisited;
-      if (!n.bounds.IntersectP(r, range, nullptr, nullptr)) {
+      if (!n.bounds.IntersectP(r, s.invDir, range, nullptr, nullptr)) {
         ++s.counters.boundsCulled;
         return false;
       }
@@ -421,21 +422,32 @@ bool CsgTree::FirstIn(int32_t node, const Ray& r, TRange range, Boundary* b, Eva
       bool found = false;
       if (!minuend.empty()) {
         const double lo = minuend.front().in.t, hi = minuend.back().out.t;
-        // (A n W) - B = (A - B) n W: a hit found inside window W is the first one.
+        // (A n W) - B = (A - B) n W: a hit found inside window W is the first one. Windows
+        // follow each other (each starts where the last, empty, one ended), so a ray that
+        // finds nothing costs about one full evaluation.
         double step = n.bvh ? (hi - lo) * kFirstWindowFraction : kInf;
+        double start = range.min, end = lo;
         while (true) {
-          const double windowEnd = lo + step;
-          const bool whole = !(windowEnd < hi);
+          end += step;
+          const bool last = !(end < hi);
           out = minuend;
-          if (!whole) out.Clip(TRange{range.min, windowEnd});
+          out.Clip(TRange{start, last ? range.max : end});
           Subtract(n, r, out, s, depth);
           if (!out.empty()) {
+            if (out.front().in.t == start && start > range.min) {
+              // The result starts exactly where the window does: its real boundary there was
+              // clipped away. Evaluate from the range's start instead (rare: a measure-zero t).
+              out = minuend;
+              if (!last) out.Clip(TRange{range.min, end});
+              Subtract(n, r, out, s, depth);
+            }
             *b = out.front().in;
             found = true;
             break;
           }
-          if (whole) break;
+          if (last) break;
           ++s.counters.windowRetries;
+          start = end;
           step *= 4;
         }
       }
@@ -451,6 +463,7 @@ bool CsgTree::FirstHit(const Ray& r, TRange range, Boundary* hit, EvalScratch& s
   ++s.counters.firstHitRays;
   if (root_ < 0 || !r.IsValid() || std::isnan(range.min) || std::isnan(range.max) || range.Empty())
     return false;
+  s.invDir = r.d.cwiseInverse();
   Boundary b;
   if (!FirstIn(root_, r, range, &b, s, 0)) return false;
   if (b.IsSurface()) {
@@ -500,6 +513,7 @@ bool CsgTree::Occluded(const Ray& r, double tLight, uint32_t ownLeaf, EvalScratc
   ++s.counters.rays;
   ++s.counters.occludedRays;
   if (root_ < 0 || !r.IsValid() || !(tLight > 0)) return false;
+  s.invDir = r.d.cwiseInverse();
   SpanList& l = s.Push();
   // The window's half-width in t: a small fraction of the scene's size (or of the ray's origin
   // distance, for a point far outside the scene), in units of the ray's direction.

@@ -75,6 +75,8 @@ class EvalScratch {
   std::vector<const SpanList*>& ListPtrs(size_t depth);
   std::vector<uint32_t>& Candidates(size_t depth);
   EvalCounters counters;
+  // The world ray's reciprocal direction, set by each query for the nodes' bounds tests.
+  Vec3 invDir = Vec3::Ones();
 
  private:
   std::vector<std::unique_ptr<SpanList>> lists_;

@@ -140,10 +140,15 @@ def classic():
 
 
 def cube_minus_spheres(count, seed):
-    # Centres uniform in the cube, radii uniform in [0.05, 0.2] (the issue's scene).
+    # Centres uniform in the cube; for 300 spheres radii uniform in [0.05, 0.2] (the issue's
+    # scene). Larger counts scale the radii by (300 / count)^(1/3), so the spheres remove the
+    # same fraction of the cube (about a third) in finer grain: the scene stays a holed cube and
+    # the comparison measures the cost of N, not of a cube eaten to dust (3000 spheres of the
+    # 300's size would cover its volume four times over).
     rng = random.Random(seed)
+    k = (300.0 / count) ** (1.0 / 3.0)
     spheres = [("sphere", tuple(round(rng.uniform(-1, 1), 4) for _ in range(3)),
-                round(rng.uniform(0.05, 0.2), 4)) for _ in range(count)]
+                round(k * rng.uniform(0.05, 0.2), 4)) for _ in range(count)]
     tree = ("difference", [("box", (-1, -1, -1), (1, 1, 1), "stone"),
                            ("union", spheres, "pit")], None)
     return write_scene("cube_minus_%d_spheres" % count,
