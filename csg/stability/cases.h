@@ -30,7 +30,8 @@ double EndpointTolerance(const CsgTree& tree, const Ray& r, const Boundary& b, d
 
 struct Comparison {
   size_t rays = 0;
-  size_t mismatches = 0;       // rays whose span count differs, or an endpoint is beyond tolerance
+  size_t mismatches = 0;  // rays whose span count differs, or an endpoint is beyond tolerance
+  size_t ambiguous = 0;   // mergeSlivers: rays whose exact answer changes within the error model
   size_t countMismatches = 0;  // rays whose span count differs (a lost or spurious span)
   double worstRatio = 0;       // max |t - t_ref| / tolerance over matched endpoints
   double worstAbs = 0;         // max |t - t_ref|
@@ -41,9 +42,12 @@ struct Comparison {
 };
 
 // csgrt's spans of tree along each ray against the reference solid's, endpoint by endpoint.
+// mergeSlivers: at contacts of tangent solids the rounded line may pass just beside or just
+// through the contact, so gaps and spans shorter than the (cos = 1) tolerance are merged away on
+// both sides before comparing. Off everywhere else: a sliver there is an error to count.
 Comparison CompareWithReference(const CsgTree& tree, const ref::Solid& solid,
                                 const std::vector<Ray>& rays, TRange range, double scale,
-                                double roundings = kRoundings);
+                                double roundings = kRoundings, bool mergeSlivers = false);
 StabilityMeasurement MismatchMeasurement(const Comparison& c);
 // observed = worstNormalUlps (inf when a span was lost or spurious), against bound.
 StabilityMeasurement NormalUlpMeasurement(const Comparison& c, double bound);

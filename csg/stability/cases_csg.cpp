@@ -23,13 +23,14 @@ void Add(std::vector<StabilityCase>& v, std::string name, std::string quantity,
 
 // csgrt against the reference on random rays through the box around the solid, plus extra rays.
 StabilityMeasurement Versus(const Node& root, const ref::Solid& solid, std::vector<Ray> extra,
-                            size_t n, uint64_t seed) {
+                            size_t n, uint64_t seed, bool mergeSlivers = false) {
   const CsgTree tree(root);
   Bounds3 b = tree.Bounds();
   std::vector<Ray> rays = RaysThrough(b, n, seed);
   rays.insert(rays.end(), extra.begin(), extra.end());
-  return MismatchMeasurement(
-      CompareWithReference(tree, solid, rays, TRange{0, kInf}, b.Diagonal().norm() + b.Scale()));
+  return MismatchMeasurement(CompareWithReference(tree, solid, rays, TRange{0, kInf},
+                                                  b.Diagonal().norm() + b.Scale(), kRoundings,
+                                                  mergeSlivers));
 }
 
 // Axis-aligned rays through a grid of points, along each axis both ways.
@@ -181,7 +182,7 @@ void AddCsgCases(std::vector<StabilityCase>& v) {
       const Vec3 d = RandomDirection(rng);
       extra.push_back(Ray{-3 * d, d});  // through the touching point
     }
-    return Versus(*root, *solid, extra, 1000, 26);
+    return Versus(*root, *solid, extra, 1000, 26, true);
   });
   Add(v, "tangent_spheres_intersection", emptyQ + " (spheres touching at a point)", [] {
     auto root = MakeIntersection(Nodes(P(S(Vec3(-1, 0, 0), 1)), P(S(Vec3(1, 0, 0), 1))));
@@ -199,7 +200,7 @@ void AddCsgCases(std::vector<StabilityCase>& v) {
       const Vec3 d = RandomDirection(rng);
       extra.push_back(Ray{Vec3(0, 0, 1) - 4 * d, d});
     }
-    return Versus(*root, *solid, extra, 1000, 29);
+    return Versus(*root, *solid, extra, 1000, 29, true);
   });
 
   // Thin walls.

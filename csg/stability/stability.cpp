@@ -121,14 +121,60 @@ std::string SpansText(const std::vector<ref::QSpan>& s) {
 
 Comparison CompareWithReference(const CsgTree& tree, const ref::Solid& solid,
                                 const std::vector<Ray>& rays, TRange range, double scale,
-                                double roundings) {
+                                double roundings, bool mergeSlivers) {
   Comparison c;
   EvalScratch scratch;
   SpanList got;
   for (const Ray& r : rays) {
     ++c.rays;
     tree.Spans(r, range, got, scratch);
-    const std::vector<ref::QSpan> want = RefSpans(solid, r, range);
+    std::vector<ref::QSpan> want = RefSpans(solid, r, range);
+    if (mergeSlivers) {
+      // Gaps and spans shorter than the tolerance at a contact: the reference's at cos = 1 (the
+      // strictest), csgrt's at the tolerance of their own boundaries.
+      const double dn = r.d.norm(), s = std::max(scale, r.o.cwiseAbs().maxCoeff());
+      auto tol = [&](double t) {
+        return roundings * kMachineEpsilon * (s + std::abs(t) * dn) / dn;
+      };
+      std::vector<ref::QSpan> w;
+      for (const ref::QSpan& x : want) {
+        if (ref::D(x.out - x.in) <= tol(ref::D(x.in))) continue;
+        if (!w.empty() && ref::D(x.in - w.back().out) <= tol(ref::D(x.in)))
+          w.back().out = x.out;
+        else
+          w.push_back(x);
+      }
+      want = w;
+      SpanList g;
+      for (const Span& x : got) {
+        const double tIn = EndpointTolerance(tree, r, x.in, scale, roundings);
+        if (x.out.t - x.in.t <= std::max(tIn, EndpointTolerance(tree, r, x.out, scale, roundings)))
+          continue;
+        if (!g.empty() &&
+            x.in.t - g.back().out.t <=
+                std::max(tIn, EndpointTolerance(tree, r, g.back().out, scale, roundings)))
+          g.back().out = x.out;
+        else
+          g.push_back(x);
+      }
+      got = g;
+      // A line through a contact whose exact answer changes when its origin moves by the error
+      // model's distance is ambiguous there: not counted (but reported).
+      if (got.size() != want.size()) {
+        const double delta = roundings * kMachineEpsilon * s;
+        bool changes = false;
+        for (int k = 0; k < 6 && !changes; ++k) {
+          Ray pr = r;
+          pr.o[k / 2] += (k & 1) ? delta : -delta;
+          changes = RefSpans(solid, pr, range).size() != RefSpans(solid, r, range).size() ||
+                    RefSpans(solid, pr, range).size() != want.size();
+        }
+        if (changes) {
+          ++c.ambiguous;
+          continue;
+        }
+      }
+    }
     bool bad = got.size() != want.size();
     std::string why;
     if (bad) ++c.countMismatches;
@@ -172,9 +218,12 @@ StabilityMeasurement MismatchMeasurement(const Comparison& c) {
   StabilityMeasurement m;
   m.observed = static_cast<double>(c.mismatches);
   m.bound = 0;
-  m.detail = std::to_string(c.mismatches) + " of " + std::to_string(c.rays) +
-             " rays wrong; max |dt| " + Fmt(c.worstAbs) + ", max |dt|/tolerance " +
-             Fmt(c.worstRatio) + (c.worst.empty() ? "" : "; " + c.worst);
+  m.detail =
+      std::to_string(c.mismatches) + " of " + std::to_string(c.rays) + " rays wrong" +
+      (c.ambiguous ? " (" + std::to_string(c.ambiguous) + " ambiguous at a contact, not counted)"
+                   : "") +
+      "; max |dt| " + Fmt(c.worstAbs) + ", max |dt|/tolerance " + Fmt(c.worstRatio) +
+      (c.worst.empty() ? "" : "; " + c.worst);
   return m;
 }
 
