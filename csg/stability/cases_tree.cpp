@@ -54,7 +54,7 @@ StabilityMeasurement RightNestedChain(int n) {
 
 // Union of n spheres of radius 0.75 at x = 0, 1, 2, ...: the axis ray sees one span; 64 random
 // rays near the axis see a few. Returns seconds for compile + evaluation (best of 3).
-double WideUnionSeconds(int n, SpanList* axisSpans) {
+double WideUnionSeconds(int n, SpanList* axisSpans, uint64_t* work = nullptr) {
   double best = kInf;
   for (int rep = 0; rep < 3; ++rep) {
     std::vector<NodePtr> kids;
@@ -67,6 +67,8 @@ double WideUnionSeconds(int n, SpanList* axisSpans) {
     SpanList out;
     tree.Spans(Ray{Vec3(-1, 0, 0), Vec3(1, 0, 0)}, TRange{0, kInf}, out, s);
     if (axisSpans) *axisSpans = out;
+    // Work of the ray that crosses every child (the others leave the row early).
+    if (work) *work = s.counters.nodesVisited + s.counters.primitiveTests + s.counters.merges;
     std::mt19937_64 rng(41);
     std::uniform_real_distribution<double> u(-0.5, 0.5);
     for (int i = 0; i < 64; ++i)
@@ -169,13 +171,19 @@ void AddTreeCases(std::vector<StabilityCase>& v) {
       },
       "", true);
   Add(
-      v, "wide_union_time_ratio_1e5_vs_1e4", "time(10^5 children) / time(10^4 children)",
+      v, "wide_union_work_ratio_1e5_vs_1e4",
+      "work(10^5 children) / work(10^4), EvalCounters; time in note",
       [] {
-        const double a = WideUnionSeconds(10000, nullptr), b = WideUnionSeconds(100000, nullptr);
-        // N log N predicts 10 * log(1e5)/log(1e4) = 12.5; quadratic work would give 100. The
-        // bound 30 leaves room for cache effects and a shared 2-core machine.
-        return StabilityMeasurement{b / a, 30,
-                                    "10^4: " + Fmt(a) + " s, 10^5: " + Fmt(b) + " s (best of 3)"};
+        uint64_t wa = 0, wb = 0;
+        const double a = WideUnionSeconds(10000, nullptr, &wa);
+        const double b = WideUnionSeconds(100000, nullptr, &wb);
+        // Nodes visited + primitive tests + merges of the axis ray, which crosses all n children
+        // (deterministic, unlike time on a shared CI machine): linear work gives 10, N log N 12.5,
+        // quadratic 100. Bound: N log N.
+        return StabilityMeasurement{static_cast<double>(wb) / static_cast<double>(wa), 12.5,
+                                    "work " + std::to_string(wa) + " -> " + std::to_string(wb) +
+                                        "; time incl. compile 10^4: " + Fmt(a) + " s, 10^5: " +
+                                        Fmt(b) + " s (ratio " + Fmt(b / a) + ", best of 3)"};
       },
       "", true);
   Add(v, "union_1e4_spheres_closed_form", "max |dt| vs __float128 [min t_in, max t_out], ulp(5)",
