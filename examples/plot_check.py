@@ -41,7 +41,7 @@ def main(csv_path, png_path):
         ax.set_xlabel("seconds (all work for the rays)")
         ax.set_ylabel(label + " (world length)")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="lower left")
     n = next((r["rays"] for r in rows), "?")
     fig.suptitle(f"csgrt check: error against run time, {n} rays")
     fig.tight_layout()

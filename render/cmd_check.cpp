@@ -1,6 +1,7 @@
 // csgrt check SCENE [--rays N] [--seed S] [--levels L1,L2,...] [--csv FILE]: csgrt's spans
 // against CGAL Nef booleans over the same polyhedral leaves, and the error of each answer
 // against its run time (csg/reference/check.h says what every column means).
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -78,8 +79,9 @@ Command AddCheckCommand(CLI::App& app) {
               else
                 std::cerr << "csgrt check: no plot: " << error << "\n";
             }
+            const std::string raysPath = Sibling(args->csv, ".rays");
+            std::remove(raysPath.c_str());  // a file from an earlier run would mislead
             if (!report.disagreements.empty()) {
-              const std::string raysPath = Sibling(args->csv, ".rays");
               std::ofstream rays(raysPath);
               reference::WriteRays(report, rays);
               std::cout << report.disagreements.size() << " disagreeing rays written to "

@@ -53,26 +53,20 @@ struct Surfaces {
     }
   }
 
-  // Closest point on a triangle (Ericson, Real-Time Collision Detection 5.1.5).
+  // Distance from p to triangle abc: to its plane when p projects inside, else to the nearest
+  // edge. (Ericson's barycentric closest-point form loses ~1e-13 to cancellation on the long thin
+  // facets of a cylinder, more than the rounding bound we compare with.)
+  static double SegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
+    const Vec3 ab = b - a;
+    const double s = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    return (p - (a + s * ab)).norm();
+  }
   static double Distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-    const Vec3 ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-    if (d1 <= 0 && d2 <= 0) return ap.norm();
-    const Vec3 bp = p - b;
-    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-    if (d3 >= 0 && d4 <= d3) return bp.norm();
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + (d1 / (d1 - d3)) * ab)).norm();
-    const Vec3 cp = p - c;
-    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-    if (d6 >= 0 && d5 <= d6) return cp.norm();
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + (d2 / (d2 - d6)) * ac)).norm();
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-      return (p - (b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b))).norm();
-    const double denom = 1 / (va + vb + vc);
-    return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
+    const Vec3 n = (b - a).cross(c - a);
+    if (n.squaredNorm() > 0 && (b - a).cross(p - a).dot(n) >= 0 &&
+        (c - b).cross(p - b).dot(n) >= 0 && (a - c).cross(p - c).dot(n) >= 0)
+      return std::abs(n.normalized().dot(p - a));
+    return std::min({SegmentDistance(p, a, b), SegmentDistance(p, b, c), SegmentDistance(p, c, a)});
   }
 
   bool Within(const Vec3& p, double delta) const {
@@ -82,32 +76,56 @@ struct Surfaces {
   }
 };
 
-// Compare, with the ill-conditioned pieces (midpoint within delta of a leaf surface) excused.
+// Compares two answers piece by piece of their symmetric difference. A piece is
+//   excused when an end is unconditioned: rounding / cos there exceeds the window's length
+//     (cos = 0: the ray lies in the face's plane);
+//   within tolerance when its length is at most band / cos at each of its two ends;
+//   excused (left out of the statistics, counted) when longer but its midpoint lies within the
+//     rounding bound of a leaf surface: the ray runs along a face, where a perturbation of the
+//     rounding bound flips the answer (ill-conditioned, not wrong);
+//   within the band when its midpoint lies within band of a leaf surface (band > rounding: the
+//     tessellation's exclusion band);
+//   else a disagreement.
 struct Comparer {
   const Surfaces* surfaces;
-  double delta;
+  double rounding;
+  double band;  // >= rounding
   size_t excused = 0;
 
-  RayComparison operator()(const RaySpans& a, const RaySpans& b, const Ray& r) {
-    RayComparison c = Compare(a, b, r, delta);
-    if (!c.disagree) return c;
-    // Re-examine each over-tolerance piece: a ⊕ b = (a − b) ∪ (b − a).
-    c.disagree = false;
+  RayComparison operator()(const RaySpans& a, const RaySpans& b, const Ray& r, TRange window) {
+    RayComparison c;
     const double len = r.d.norm();
-    RaySpans pieces, other;
-    SetDifference(a, b, pieces);
-    SetDifference(b, a, other);
-    pieces.insert(pieces.end(), other.begin(), other.end());
-    for (const RaySpan& p : pieces) {
-      if ((p.tOut - p.tIn) * len <= delta / p.cosIn + delta / p.cosOut) continue;
-      if (surfaces->Within(r.At(0.5 * (p.tIn + p.tOut)), delta)) {
-        ++excused;
+    const double windowLength = (window.max - window.min) * len;
+    SetDifference(a, b, pieces_);
+    SetDifference(b, a, other_);
+    pieces_.insert(pieces_.end(), other_.begin(), other_.end());
+    bool excusedHere = false;
+    for (const RaySpan& p : pieces_) {
+      const double l = (p.tOut - p.tIn) * len;
+      // An end so close to parallel to its face that rounding alone could move it anywhere in
+      // the window (cos = 0: the ray lies in the face's plane) is unconditioned.
+      if (rounding / p.cosIn >= windowLength || rounding / p.cosOut >= windowLength) {
+        excusedHere = true;
         continue;
       }
-      c.disagree = true;
+      bool ok = l <= band / p.cosIn + band / p.cosOut;
+      if (!ok) {
+        const Vec3 mid = r.At(0.5 * (p.tIn + p.tOut));
+        if (surfaces->Within(mid, rounding)) {
+          excusedHere = true;
+          continue;
+        }
+        ok = band > rounding && surfaces->Within(mid, band);
+      }
+      c.symdiff += l;
+      c.longestPiece = std::max(c.longestPiece, l);
+      c.disagree |= !ok;
     }
+    excused += excusedHere;
     return c;
   }
+
+  RaySpans pieces_ = {}, other_ = {};  // scratch, reused across rays
 };
 
 double ConditionNumber(const Transform& t) {
@@ -331,19 +349,21 @@ CheckReport RunCheck(const Node& root, const CheckOptions& options, std::ostream
     nef.seconds = tessSeconds[li] + Since(t0);
     nef.resultFacets = solid.ResultFacets();
 
-    Comparer rounding{&surfaces, report.delta};
-    Comparer band{&surfaces, nef.tolerance};
+    Comparer rounding{&surfaces, report.delta, report.delta};
+    Comparer band{&surfaces, report.delta, nef.tolerance};
+    Comparer polyBand{&surfaces, report.delta, nef.tolerance};
     Tally polyVsNef, nefVsAnalytic, polyVsAnalytic;
     for (size_t i = 0; i < rays.size(); ++i) {
-      const RayComparison c = rounding(polySpans[i], nefSpans[i], rays[i]);
+      const RayComparison c = rounding(polySpans[i], nefSpans[i], rays[i], windows[i]);
       polyVsNef.Add(c);
       if (c.disagree)
         report.disagreements.push_back(
             {"csgrt-polyhedral", "nef", level, rays[i], windows[i], polySpans[i], nefSpans[i]});
-      nefVsAnalytic.Add(band(nefSpans[i], analytic[i], rays[i]));
-      polyVsAnalytic.Add(Compare(polySpans[i], analytic[i], rays[i], nef.tolerance));
+      nefVsAnalytic.Add(band(nefSpans[i], analytic[i], rays[i], windows[i]));
+      polyVsAnalytic.Add(polyBand(polySpans[i], analytic[i], rays[i], windows[i]));
     }
-    report.raysAlongFaces += rounding.excused;
+    poly.raysAlongFaces = rounding.excused;
+    nef.raysAlongFaces = band.excused;
     poly.disagreeingRays = polyVsNef.disagree;
     poly.maxEndpointError = polyVsNef.maxPiece;
     poly.meanSymdiff = polyVsNef.Mean();
@@ -367,15 +387,16 @@ CheckReport RunCheck(const Node& root, const CheckOptions& options, std::ostream
     const std::vector<RaySpans> lo = CsgrtSpans(*lower.ToNode(), rays, windows, &unused);
     const std::vector<RaySpans> hi = CsgrtSpans(*upper.ToNode(), rays, windows, &unused);
     const Surfaces loSurfaces(lower), hiSurfaces(upper);
-    Comparer loCheck{&loSurfaces, report.delta}, hiCheck{&hiSurfaces, report.delta};
+    Comparer loCheck{&loSurfaces, report.delta, report.delta};
+    Comparer hiCheck{&hiSurfaces, report.delta, report.delta};
     Tally t;
     RaySpans outside;
     for (size_t i = 0; i < rays.size(); ++i) {
       // Violations: lower − analytic and analytic − upper; must be empty up to rounding.
       SetDifference(lo[i], analytic[i], outside);
-      const RayComparison a = loCheck(outside, RaySpans{}, rays[i]);
+      const RayComparison a = loCheck(outside, RaySpans{}, rays[i], windows[i]);
       SetDifference(analytic[i], hi[i], outside);
-      const RayComparison b = hiCheck(outside, RaySpans{}, rays[i]);
+      const RayComparison b = hiCheck(outside, RaySpans{}, rays[i], windows[i]);
       RayComparison both{a.symdiff + b.symdiff, std::max(a.longestPiece, b.longestPiece),
                          a.disagree || b.disagree};
       t.Add(both);
@@ -388,6 +409,7 @@ CheckReport RunCheck(const Node& root, const CheckOptions& options, std::ostream
     analyticRow.disagreeingRays = t.disagree;
     analyticRow.maxEndpointError = t.maxPiece;
     analyticRow.meanSymdiff = t.Mean();
+    analyticRow.raysAlongFaces = loCheck.excused + hiCheck.excused;
   }
 
   report.rows.push_back(analyticRow);
@@ -400,25 +422,26 @@ CheckReport RunCheck(const Node& root, const CheckOptions& options, std::ostream
 
 void PrintTable(const CheckReport& report, std::ostream& out) {
   char line[512];
-  std::snprintf(line, sizeof line, "%-17s %5s %8s %9s %6s %8s %11s %11s %11s  %s\n", "method",
-                "level", "facets", "seconds", "rays", "disagree", "max_err", "mean_symdif",
-                "deviation", "compared with");
+  std::snprintf(line, sizeof line, "%-17s %5s %7s %9s %6s %8s %10s %10s %10s %6s  %s\n", "method",
+                "level", "facets", "seconds", "rays", "disagree", "max_err", "mean_symd",
+                "deviation", "along", "compared with");
   out << line;
   for (const CheckRow& r : report.rows) {
     const std::string level = r.level < 0 ? "-" : std::to_string(r.level);
-    std::snprintf(line, sizeof line, "%-17s %5s %8zu %9.4f %6zu %8zu %11.3e %11.3e %11.3e  %s\n",
-                  r.method.c_str(), level.c_str(), r.facets, r.seconds, r.rays, r.disagreeingRays,
-                  r.maxEndpointError, r.meanSymdiff, r.deviation, r.comparedWith.c_str());
+    std::snprintf(
+        line, sizeof line, "%-17s %5s %7zu %9.4f %6zu %8zu %10.3e %10.3e %10.3e %6zu  %s\n",
+        r.method.c_str(), level.c_str(), r.facets, r.seconds, r.rays, r.disagreeingRays,
+        r.maxEndpointError, r.meanSymdiff, r.deviation, r.raysAlongFaces, r.comparedWith.c_str());
     out << line;
   }
   out << "rounding bound delta = " << std::setprecision(3) << report.delta
-      << " (world length); rays excused as running along a face: " << report.raysAlongFaces << "\n";
+      << " (world length); along: rays excused as running along a face (ill-conditioned)\n";
 }
 
 void WriteCsv(const CheckReport& report, std::ostream& out) {
   out << "method,level,facets,seconds,rays,disagreeing_rays,max_endpoint_error,mean_symdiff,"
          "compared_with,deviation,tolerance,max_error_vs_analytic,mean_symdiff_vs_analytic,"
-         "result_facets\n";
+         "result_facets,rays_along_faces\n";
   out << std::setprecision(6);
   for (const CheckRow& r : report.rows)
     out << r.method << ',' << (r.level < 0 ? std::string() : std::to_string(r.level)) << ','

@@ -15,7 +15,9 @@
 // AND its midpoint is farther than delta from every leaf surface (a ray running along a face is
 // ill-conditioned: a perturbation of delta turns its answer from empty to full). For nef against
 // csgrt-analytic, delta also includes the tessellation's deviation h (the exclusion band of
-// robustness.md B.5), so a disagreement there means a wrong answer, not a coarse mesh.
+// robustness.md B.5), so a disagreement there means a wrong answer, not a coarse mesh. Excused
+// pieces (along a face) are counted per row and left out of the error columns, which would
+// otherwise measure the conditioning of those rays rather than the method.
 //
 // The rounding bound: delta = 64 eps kappa L, where L = |window centre| + 3 * window radius
 // bounds every coordinate and distance met along the compared rays (origins sit 2 radii out),
@@ -55,6 +57,8 @@ struct CheckRow {
   // Against csgrt-analytic (all methods), for the error-vs-time plot.
   double maxErrorVsAnalytic = 0, meanSymdiffVsAnalytic = 0;
   size_t resultFacets = 0;  // nef: triangles of the result
+  // Rays with a piece excused as running along a face (left out of the error columns).
+  size_t raysAlongFaces = 0;
 };
 
 struct DisagreeingRay {
@@ -68,9 +72,8 @@ struct DisagreeingRay {
 struct CheckReport {
   std::vector<CheckRow> rows;
   std::vector<DisagreeingRay> disagreements;
-  Bounds3 window;             // the compared world box; every ray is clipped to it
-  double delta = 0;           // the rounding bound
-  size_t raysAlongFaces = 0;  // pieces excused for lying within delta of a surface (poly vs nef)
+  Bounds3 window;                 // the compared world box; every ray is clipped to it
+  double delta = 0;               // the rounding bound
   bool PolyhedralAgrees() const;  // csgrt-polyhedral agrees with nef on every ray
 };
 
