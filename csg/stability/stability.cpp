@@ -407,10 +407,12 @@ void WriteStabilityCsv(const std::vector<StabilityResult>& results, std::ostream
 std::string FormatStabilityMarkdown(const std::vector<StabilityResult>& results) {
   std::ostringstream o;
   o << "| case | quantity | observed | bound | result |\n|---|---|---|---|---|\n";
-  for (const StabilityResult& r : results) std::string q;
-  for (char ch : r.quantity) q += ch == '|' ? std::string("\\|") : std::string(1, ch);
-  o << "| `" << r.name << "` | " << q << " | " << Num(r.observed) << " | " << Num(r.bound) << " | "
-    << Status(r) << " |\n";
+  for (const StabilityResult& r : results) {
+    std::string q;  // a | inside a cell would end it
+    for (char ch : r.quantity) q += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    o << "| `" << r.name << "` | " << q << " | " << Num(r.observed) << " | " << Num(r.bound)
+      << " | " << Status(r) << " |\n";
+  }
   return o.str();
 }
 
