@@ -81,6 +81,9 @@ void WriteAs(const std::string& path, ImageFormat format, const Image& img, Pixe
   spec.attribute("oiio:ColorSpace", isFloat || enc == PixelEncoding::kLinear ? "Linear" : "sRGB");
   spec.attribute("Software", "csgrt");
   if (format == ImageFormat::kJpeg) spec.attribute("CompressionQuality", 95);
+  // zlib's fastest level: several times faster than the default 6 on a 1920x1080 render, for
+  // files a little larger (renders are mostly flat colour, which compresses well anyway).
+  if (format == ImageFormat::kPng) spec.attribute("png:compressionLevel", 1);
   if (!out->open(path, spec)) throw std::runtime_error(path + ": cannot write: " + out->geterror());
   bool ok;
   const size_t n = static_cast<size_t>(img.width) * img.height;

@@ -7,18 +7,9 @@ namespace csgrt {
 bool FindVisibleHit(const CsgTree& tree, const Ray& r, double tmin, TraceScratch& s,
                     Boundary* hit) {
   ++s.primaryRays;
-  bool found = false;
-  tree.Spans(r, TRange{tmin, kInf}, s.spans, s.eval);
-  if (!s.spans.empty()) {
-    const Span& first = s.spans.front();
-    if (first.in.IsSurface()) {
-      *hit = first.in;
-      found = true;
-    } else if (first.out.IsSurface()) {  // the ray starts inside: we see the inner wall
-      *hit = first.out;
-      found = true;
-    }
-  }
+  // The first span's in, or its out when the ray starts inside (we see the inner wall), read
+  // without building the full span list.
+  bool found = tree.FirstHit(r, TRange{tmin, kInf}, hit, s.eval);
   double t;
   uint32_t leaf, face;
   if (tree.SurfaceHit(r, TRange{tmin, found ? hit->t : kInf}, &t, &leaf, &face) &&
@@ -43,25 +34,11 @@ ShadowResult TraceShadow(const CsgTree& tree, const std::vector<uint32_t>& surfa
   ++s.shadowRays;
   ShadowResult res;
   const Ray ray{p, toLight};
-  tree.Spans(ray, TRange{-kInf, tLight}, s.spans, s.eval);
-  // The crossing of own at p: own's boundary nearest to t = 0.
-  const size_t nb = 2 * s.spans.size();
-  size_t ownK = nb;
-  double ownDist = kInf;
-  for (size_t k = 0; k < nb; ++k) {
-    const Boundary& b = s.spans.BoundaryAt(k);
-    if (b.leaf == own.leaf && std::abs(b.t) < ownDist) {
-      ownDist = std::abs(b.t);
-      ownK = k;
-    }
-  }
-  for (size_t k = 0; k < nb; ++k) {
-    const Boundary& b = s.spans.BoundaryAt(k);
-    if (k != ownK && b.IsSurface() && b.t > 0 && b.t < tLight) {
-      res.blocked = true;
-      res.blocker = b;
-      return res;
-    }
+  // The rule above on the solids' spans (CsgTree::Occluded evaluates it exactly, in a small
+  // window around t = 0 first).
+  if (tree.Occluded(ray, tLight, own.leaf, s.eval, &res.blocker)) {
+    res.blocked = true;
+    return res;
   }
   const auto& leaves = tree.Leaves();
   for (uint32_t id : surfaceLeaves) {
