@@ -9,8 +9,10 @@
 #include "render/camera.h"
 #include "render/cli.h"
 #include "render/image_io.h"
+#include "render/openscad_camera.h"
 #include "render/progress.h"
 #include "render/renderer.h"
+#include "render/scene_limits_option.h"
 #include "render/scene_load.h"
 
 namespace csgrt::cli {
@@ -28,7 +30,15 @@ struct RenderCommandOptions {
   int samples = 0;                 // 0: the scene's
   int threads = 0;                 // 0: the machine's cores
   bool noShadows = false;
+  // Readers' options and OpenSCAD's camera conventions (render/openscad_camera.h).
+  std::string format = "auto";
+  std::string facets = "exact";
+  std::string camera;      // --camera: 6 numbers (eye, centre) or 7 (gimbal)
+  std::string projection;  // --projection: o or p
+  bool viewall = false, autocenter = false;
+  bool shadeBack = false;  // MIT 6.837 scenes: shade back faces (-shade_back)
   bool stats = false;
+  std::vector<std::string> limits;  // --limit NAME=VALUE
 };
 
 // SIGINT/SIGTERM: the first one asks the render to stop (the command then removes its temporary
@@ -119,6 +129,12 @@ void PrintStats(const Scene& scene, const CsgTree& tree, const RenderSettings& s
                static_cast<unsigned long long>(rs.eval.boundsCulled),
                static_cast<unsigned long long>(rs.eval.primitiveTests),
                rs.eval.primitiveTests * perRay, static_cast<unsigned long long>(rs.eval.merges));
+  std::fprintf(stderr,
+               "shortcuts    %llu rays by first boundary only, %llu shadow rays by the any-hit "
+               "rule, %llu evaluation windows widened; %.2f span merges per ray\n",
+               static_cast<unsigned long long>(rs.eval.firstHitRays),
+               static_cast<unsigned long long>(rs.eval.occludedRays),
+               static_cast<unsigned long long>(rs.eval.windowRetries), rs.eval.merges * perRay);
   if (settings.mode == RenderMode::kDistance && !settings.rawDistance)
     std::fprintf(stderr, "depth range  %.17g,%.17g\n", rs.depthNear, rs.depthFar);
   std::fprintf(stderr,
@@ -135,7 +151,8 @@ int Run(const RenderCommandOptions& o) {
                  o.mode.c_str());
     return 2;
   }
-  const LoadOptions loadOptions;
+  LoadOptions loadOptions;
+  for (const std::string& a : o.limits) SetSceneLimit(a, &loadOptions.limits);
   const SceneLimits& limits = loadOptions.limits;
   if (!o.imgsize.empty()) {
     const int64_t w = o.imgsize[0], h = o.imgsize[1];
@@ -157,11 +174,29 @@ int Run(const RenderCommandOptions& o) {
   OutputFile out(o.output);
   SignalGuard signals;
 
+  OpenScadView view;
+  try {
+    if (!o.camera.empty()) view.camera = ParseOpenScadCamera(o.camera);
+    if (!o.projection.empty()) view.orthographic = ParseOpenScadProjectionIsOrtho(o.projection);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "csgrt render: %s\n", e.what());
+    return 2;
+  }
+  view.viewall = o.viewall;
+  view.autocenter = o.autocenter;
+
   const auto t0 = Clock::now();
-  Scene scene = LoadScene(o.scene, loadOptions);
+  LoadOptions readerOptions = loadOptions;
+  readerOptions.format = o.format;
+  readerOptions.facets = o.facets;
+  Scene scene = LoadScene(o.scene, readerOptions);
   const auto t1 = Clock::now();
   const CsgTree tree = CompileSceneTree(scene);
   const auto t2 = Clock::now();
+  if (o.shadeBack) scene.shadeBack = true;
+  // OpenSCAD's camera options, for any scene; an OpenSCAD model's lights follow its camera.
+  if (!o.camera.empty() || !o.projection.empty() || o.viewall || o.autocenter)
+    ApplyOpenScadView(view, tree.Bounds(), scene, scene.format == "openscad");
 
   RenderSettings settings;
   ApplyToSettings(o, scene, mode, out, &settings);
@@ -184,7 +219,8 @@ int Run(const RenderCommandOptions& o) {
     std::fprintf(stderr, "csgrt render: interrupted; %s left as it was\n", o.output.c_str());
     return signals.ExitCode();
   }
-  out.Write(img, mode == RenderMode::kColor ? PixelEncoding::kSrgb : PixelEncoding::kLinear);
+  out.Write(img, mode == RenderMode::kColor && !scene.linearOutput ? PixelEncoding::kSrgb
+                                                                   : PixelEncoding::kLinear);
   if (signals.Interrupted()) {
     out.Discard();
     std::fprintf(stderr, "csgrt render: interrupted; %s left as it was\n", o.output.c_str());
@@ -221,9 +257,27 @@ Command AddRenderCommand(CLI::App& app) {
       ->expected(2);
   sub->add_option("--samples", opts->samples,
                   "Samples per pixel, stratified (default: the scene's; rounded up to a grid)");
+  sub->add_option("--format", opts->format, "Scene format: " + SupportedSceneFormats())
+      ->capture_default_str();
+  sub->add_option("--facets", opts->facets,
+                  "OpenSCAD inputs: exact (true spheres and cylinders) or openscad (tessellated "
+                  "as OpenSCAD 2021 does)")
+      ->check(CLI::IsMember({"exact", "openscad"}))
+      ->capture_default_str();
+  sub->add_option("--camera", opts->camera,
+                  "OpenSCAD's camera: eyex,eyey,eyez,centerx,centery,centerz or "
+                  "translatex,y,z,rotx,y,z,dist (degrees); +Z up, 22.5 degree field of view");
+  sub->add_option("--projection", opts->projection, "OpenSCAD's projection: o (ortho) or p");
+  sub->add_flag("--viewall", opts->viewall, "Fit the model's bounds in the view (OpenSCAD)");
+  sub->add_flag("--autocenter", opts->autocenter,
+                "Look at the centre of the model's bounds (OpenSCAD)");
+  sub->add_flag("--shade-back", opts->shadeBack,
+                "Shade back faces (MIT 6.837 scenes show them black without it)");
   sub->add_option("--threads", opts->threads, "Threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--no-shadows", opts->noShadows, "Do not cast shadow rays");
+  sub->add_option("--limit", opts->limits,
+                  "Change an input limit, NAME=VALUE (repeatable): " + SceneLimitNames());
   sub->add_flag("--stats", opts->stats,
                 "Print rays cast, work per ray, what compilation left out and time per phase");
   return {sub, [opts] { return Run(*opts); }};

@@ -26,13 +26,32 @@ std::string Lower(std::string s) {
   return s;
 }
 
-uint8_t ToByte(double v, PixelEncoding enc) {
-  if (!(v > 0)) return 0;  // also NaN
-  if (v >= 1) return 255;
-  if (enc == PixelEncoding::kSrgb)
-    v = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
-  return static_cast<uint8_t>(std::lround(v * 255));
+// The inverse of the sRGB transfer curve (encode: 12.92 v below 0.0031308, else
+// 1.055 v^(1/2.4) - 0.055).
+double SrgbDecode(double e) {
+  return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
 }
+
+// Linear value -> byte. sRGB goes through the 255 linear values where the rounded byte steps
+// (the inverse curve at (k + 0.5) / 255), found by binary search: the same bytes as rounding
+// encode(v) * 255, without a pow per channel.
+class ByteEncoder {
+ public:
+  explicit ByteEncoder(PixelEncoding enc) : srgb_(enc == PixelEncoding::kSrgb) {
+    if (srgb_)
+      for (int k = 0; k < 255; ++k) steps_[k] = SrgbDecode((k + 0.5) / 255);
+  }
+  uint8_t operator()(double v) const {
+    if (!(v > 0)) return 0;  // also NaN
+    if (v >= 1) return 255;
+    if (!srgb_) return static_cast<uint8_t>(std::lround(v * 255));
+    return static_cast<uint8_t>(std::upper_bound(steps_, steps_ + 255, v) - steps_);
+  }
+
+ private:
+  bool srgb_;
+  double steps_[255] = {};
+};
 
 }  // namespace
 
@@ -91,9 +110,10 @@ void WriteAs(const std::string& path, ImageFormat format, const Image& img, Pixe
     ok = out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data());
   } else {
     std::vector<uint8_t> bytes(n * channels);
+    const ByteEncoder ToByte(enc);
     for (size_t i = 0; i < n; ++i)
       for (int c = 0; c < channels; ++c)
-        bytes[i * channels + c] = ToByte(img.pixels[i * img.channels + (widen ? 0 : c)], enc);
+        bytes[i * channels + c] = ToByte(img.pixels[i * img.channels + (widen ? 0 : c)]);
     ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
   }
   const std::string err = ok ? std::string() : out->geterror();

@@ -52,10 +52,11 @@ Bounds3 FiniteBounds(const CsgTree& tree) {
 
 // A flat, well-spread colour per (leaf, face) for the id view.
 Vec3 IdColor(const Boundary& b) {
-  uint64_t h = (static_cast<uint64_t>(b.leaf) << 32 | b.face) * 0x9E3779B97F4A7C15ull;
-  h ^= h >> 29;
-  h *= 0xBF58476D1CE4E5B9ull;
-  h ^= h >> 32;
+  // SplitMix64's finalizer: every bit of (leaf, face) moves every channel.
+  uint64_t h = (static_cast<uint64_t>(b.leaf) << 32 | b.face) + 0x9E3779B97F4A7C15ull;
+  h = (h ^ (h >> 30)) * 0xBF58476D1CE4E5B9ull;
+  h = (h ^ (h >> 27)) * 0x94D049BB133111EBull;
+  h ^= h >> 31;
   auto channel = [&](int shift) { return 0.25 + 0.75 * ((h >> shift) & 0xff) / 255.0; };
   return Vec3(channel(0), channel(8), channel(16));
 }
@@ -166,7 +167,8 @@ Image Renderer::Render(RenderStats* stats) const {
               sum += shader.Shade(r, hit, s);
               break;
             case RenderMode::kNormal:
-              sum += 0.5 * (tree_.WorldNormal(r, hit) + Vec3::Ones());
+              sum += scene_.absNormals ? tree_.WorldNormal(r, hit).cwiseAbs().eval()
+                                       : (0.5 * (tree_.WorldNormal(r, hit) + Vec3::Ones())).eval();
               break;
             case RenderMode::kId:
               sum += IdColor(hit);

@@ -15,7 +15,7 @@ namespace csgrt {
 enum class RenderMode {
   kColor,     // ambient + Lambert, shadows
   kDistance,  // grey from white at near to black at far (or raw t): no normals, no shading
-  kNormal,    // world normal mapped (n + 1) / 2 to RGB
+  kNormal,    // world normal mapped (n + 1) / 2 to RGB (|n| when Scene::absNormals)
   kId,        // a flat colour per surface (leaf, face): a deterministic debug view
 };
 const char* ToString(RenderMode m);

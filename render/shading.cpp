@@ -100,8 +100,12 @@ Vec3 Shader::Shade(const Ray& r, const Boundary& hit, TraceScratch& s) const {
   const Vec3 p = r.At(hit.t);
   Vec3 n = tree_.WorldNormal(r, hit);
   // A face seen from behind (a cut interior, the inner wall around a camera inside a solid, the
-  // back of a triangle) is lit as the side the viewer sees.
-  if (scene_.shadeBack && n.dot(r.d) > 0) n = -n;
+  // back of a triangle) is lit as the side the viewer sees; scenes that ask for the MIT 6.837
+  // convention (shadeBack off) show it black.
+  if (n.dot(r.d) > 0) {
+    if (!scene_.shadeBack) return Vec3::Zero();
+    n = -n;
+  }
   const Vec3 kd = Diffuse(hit);
   Vec3 c = scene_.ambient.cwiseProduct(kd);
   for (const Light& l : scene_.lights) c += LightContribution(l, p, n, kd, hit, s);

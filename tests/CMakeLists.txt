@@ -27,6 +27,7 @@ endif()
 # The renderer's suites: cameras, shading, images (render) and golden images (golden).
 if(TARGET csgrt_render)
   csgrt_test_dir(render csgrt_render)
+  add_dependencies(csgrt_render_tests csgrt)  # the command tests run ./csgrt
   csgrt_test_dir(golden csgrt_render)
 endif()
 

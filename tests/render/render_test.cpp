@@ -1,16 +1,28 @@
 // The renderer: the seed's checks (disc, depth, inverse square, linearity), shadows without acne,
 // determinism across threads, and what each view leaves out.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <set>
+#include <thread>
 
 #include "golden/test_scenes.h"
+#include "render/image_io.h"
 #include "render/renderer.h"
 #include "render/shading.h"
+
+extern char** environ;
 
 namespace csgrt {
 namespace {
@@ -464,6 +476,133 @@ TEST(Render, CancelStopsEarly) {
   Renderer(scene, tree, rs).Render(&st);
   EXPECT_FALSE(st.cancelled);
   EXPECT_EQ(done.load(), Renderer(scene, tree, rs).TileCount());
+}
+
+// ------------------------------------------------------------------------------------------------
+// The command: csgrt render, run as a process (exit codes, files left behind, SIGINT).
+// ------------------------------------------------------------------------------------------------
+
+namespace fs = std::filesystem;
+
+const std::string kCsgrt = std::string(CSGRT_BINARY_DIR) + "/csgrt";
+
+fs::path CliDir(const std::string& name) {
+  const fs::path d = fs::path(CSGRT_BINARY_DIR) / "test-out" / "render_cli" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+pid_t Spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(kCsgrt.c_str()));
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  posix_spawn(&pid, kCsgrt.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+
+// The exit status, or 1000 + signal when the process was killed by one.
+int Wait(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+}
+
+int RunCsgrt(const std::vector<std::string>& args) { return Wait(Spawn(args)); }
+
+std::vector<std::string> Names(const fs::path& d) {
+  std::vector<std::string> n;
+  for (const auto& e : fs::directory_iterator(d)) n.push_back(e.path().filename().string());
+  std::sort(n.begin(), n.end());
+  return n;
+}
+
+void WriteText(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
+
+const char* kSmallScene = R"({
+  "camera": { "type": "perspective", "eye": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0],
+              "fov": 40 },
+  "image": { "width": 40, "height": 30 },
+  "lights": [ { "point": { "position": [3, 3, 3], "intensity": [20, 20, 20] } } ],
+  "scene": { "sphere": { "center": [0, 0, 0], "radius": 1 } }
+})";
+
+TEST(RenderCommand, WritesImagesOfEachType) {
+  ASSERT_TRUE(fs::exists(kCsgrt)) << kCsgrt;
+  const fs::path d = CliDir("types");
+  WriteText(d / "s.json", kSmallScene);
+  for (const char* name : {"a.png", "a.tga", "a.jpg", "a.exr"}) {
+    EXPECT_EQ(RunCsgrt({"render", (d / "s.json").string(), "-o", (d / name).string()}), 0) << name;
+    const Image img = ReadImage((d / name).string());
+    EXPECT_EQ(img.width, 40);
+    EXPECT_EQ(img.height, 30);
+  }
+  EXPECT_EQ(RunCsgrt({"render", (d / "s.json").string(), "-o", (d / "b.png").string(),
+                      "--imgsize=24,12", "--mode", "normal", "--samples", "4", "--threads", "2"}),
+            0);
+  EXPECT_EQ(ReadImage((d / "b.png").string()).width, 24);
+  // Raw distances in EXR: the centre sees the sphere at 4, a corner sees nothing (+inf).
+  EXPECT_EQ(RunCsgrt({"render", (d / "s.json").string(), "-o", (d / "z.exr").string(), "--mode",
+                      "distance"}),
+            0);
+  const Image z = ReadImage((d / "z.exr").string());
+  ASSERT_EQ(z.channels, 1);
+  EXPECT_NEAR(z.At(20, 15)[0], 4.0, 0.01);
+  EXPECT_TRUE(std::isinf(z.At(0, 0)[0]));
+  // Nothing else was left in the folder.
+  EXPECT_EQ(Names(d), (std::vector<std::string>{"a.exr", "a.jpg", "a.png", "a.tga", "b.png",
+                                                "s.json", "z.exr"}));
+}
+
+TEST(RenderCommand, BadOutputsAndScenesExit2AndKeepEarlierFiles) {
+  const fs::path d = CliDir("bad");
+  WriteText(d / "s.json", kSmallScene);
+  WriteText(d / "broken.json", "{ \"scene\": { \"sphere\": { \"radius\": -1 } } }");
+  WriteText(d / "keep.png", "earlier output");
+  const std::string scene = (d / "s.json").string();
+  EXPECT_EQ(RunCsgrt({"render", scene, "-o", (d / "x.bmpx").string()}), 2);
+  EXPECT_EQ(RunCsgrt({"render", scene, "-o", (d / "no" / "x.png").string()}), 2);
+  EXPECT_EQ(RunCsgrt({"render", (d / "broken.json").string(), "-o", (d / "keep.png").string()}), 2);
+  EXPECT_EQ(RunCsgrt({"render", (d / "missing.json").string(), "-o", (d / "keep.png").string()}),
+            2);
+  EXPECT_EQ(RunCsgrt({"render", scene, "-o", (d / "keep.png").string(), "--mode", "fancy"}), 2);
+  EXPECT_EQ(RunCsgrt({"render", scene, "-o", (d / "keep.png").string(), "--imgsize=0,10"}), 2);
+  EXPECT_EQ(RunCsgrt({"render", scene, "-o", (d / "keep.png").string(), "--depth-range", "5,1",
+                      "--mode", "distance"}),
+            2);
+  std::ifstream f(d / "keep.png");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), "earlier output");
+  EXPECT_EQ(Names(d), (std::vector<std::string>{"broken.json", "keep.png", "s.json"}));
+}
+
+TEST(RenderCommand, SigintStopsTheRenderAndKeepsTheEarlierOutput) {
+  const fs::path d = CliDir("sigint");
+  // Far more work than the test waits for: 2000 x 2000 pixels, 64 samples each.
+  WriteText(d / "s.json", kSmallScene);
+  WriteText(d / "out.png", "earlier output");
+  const pid_t pid = Spawn({"render", (d / "s.json").string(), "-o", (d / "out.png").string(),
+                           "--imgsize=2000,2000", "--samples", "64"});
+  ASSERT_GT(pid, 0);
+  // The handler is installed once the temporary file exists; wait for it.
+  const auto start = std::chrono::steady_clock::now();
+  while (Names(d).size() < 3 && std::chrono::steady_clock::now() - start < std::chrono::seconds(30))
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(Names(d).size(), 3u) << "no temporary file appeared";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto sent = std::chrono::steady_clock::now();
+  kill(pid, SIGINT);
+  EXPECT_EQ(Wait(pid), 130);
+  EXPECT_LT(std::chrono::steady_clock::now() - sent, std::chrono::seconds(10));
+  std::ifstream f(d / "out.png");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), "earlier output");
+  EXPECT_EQ(Names(d), (std::vector<std::string>{"out.png", "s.json"}));
 }
 
 }  // namespace
