@@ -11,6 +11,7 @@ Box::Box(const Vec3& lo, const Vec3& hi) : lo_(lo), hi_(hi) {
 
 void Box::Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) const {
   out.clear();
+  if (!r.IsValid()) return;  // NaN or infinite components, or a direction that squares to 0
   double tIn = -kInf, tOut = kInf;
   uint32_t fIn = 0, fOut = 0;
   for (int i = 0; i < 3; ++i) {

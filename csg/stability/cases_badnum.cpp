@@ -73,37 +73,30 @@ void AddBadNumberCases(std::vector<StabilityCase>& v) {
               if (!Eval(tree, Ray{Vec3(-5, 0.1, 0.2), Vec3(1, 0, 0)}, range).empty()) ++m.observed;
             return m;
           });
-  AddCase(
-      v, "badnum", "badnum_invalid_rays_primitives",
-      "invalid rays given spans by Primitive::Spans (each primitive)",
-      [] {
-        StabilityMeasurement m;
-        m.bound = 0;
-        size_t n = 0;
-        std::string per;
-        for (auto& p : AllPrimitives()) {
-          const double before = m.observed;
-          for (const Ray& r : BadRays()) {
-            SpanList s;
-            p->Spans(r, TRange{-kInf, kInf}, 0, s);
-            ++n;
-            if (!s.empty()) {
-              if (m.observed == 0)
-                m.detail = std::string(p->Name()) + ": " + Describe(r) + " -> " + s.ToString();
-              ++m.observed;
+  AddCase(v, "badnum", "badnum_invalid_rays_primitives",
+          "invalid rays given spans by Primitive::Spans (each primitive)", [] {
+            StabilityMeasurement m;
+            m.bound = 0;
+            size_t n = 0;
+            std::string per;
+            for (auto& p : AllPrimitives()) {
+              const double before = m.observed;
+              for (const Ray& r : BadRays()) {
+                SpanList s;
+                p->Spans(r, TRange{-kInf, kInf}, 0, s);
+                ++n;
+                if (!s.empty()) {
+                  if (m.observed == 0)
+                    m.detail = std::string(p->Name()) + ": " + Describe(r) + " -> " + s.ToString();
+                  ++m.observed;
+                }
+              }
+              per += std::string(" ") + p->Name() + ":" +
+                     std::to_string(static_cast<int>(m.observed - before));
             }
-          }
-          per += std::string(" ") + p->Name() + ":" +
-                 std::to_string(static_cast<int>(m.observed - before));
-        }
-        m.detail = std::to_string(n) + " calls, failures per primitive" + per + "; " + m.detail;
-        return m;
-      },
-      "KNOWN FAILURE (primitives/box.cpp): primitive.h says an invalid ray gives an empty list, "
-      "but Box::Spans skips a slab whose quotient is NaN: Box((-1,-1,-1),(1,1,1)), "
-      "o=(nan,0.1,0.2), d=(1,0.01,0.02) -> [-60, 40]. CsgTree::Spans is not affected (it "
-      "checks Ray::IsValid first)",
-      true);
+            m.detail = std::to_string(n) + " calls, failures per primitive" + per + "; " + m.detail;
+            return m;
+          });
   AddCase(v, "badnum", "badnum_extreme_finite_rays",
           "extreme finite rays (1e308, 5e-324) giving an invalid list", [] {
             StabilityMeasurement m;
