@@ -43,12 +43,11 @@ struct EvalCounters {
   uint64_t rays = 0;
   uint64_t nodesVisited = 0;
   uint64_t primitiveTests = 0;
-  uint64_t boundsCulled = 0;     // nodes skipped because the ray missed their bounds
-  uint64_t merges = 0;           // span-list merges performed
-  uint64_t firstHitRays = 0;     // FirstHit queries (primary rays)
-  uint64_t occludedRays = 0;     // Occluded queries (shadow rays)
-  uint64_t childrenSkipped = 0;  // union children FirstHit never evaluated (beyond the best hit)
-  uint64_t windowRetries = 0;    // FirstHit / Occluded windows that had to be widened
+  uint64_t boundsCulled = 0;   // nodes skipped because the ray missed their bounds
+  uint64_t merges = 0;         // span-list merges performed
+  uint64_t firstHitRays = 0;   // FirstHit queries (primary rays)
+  uint64_t occludedRays = 0;   // Occluded queries (shadow rays)
+  uint64_t windowRetries = 0;  // FirstHit / Occluded windows that had to be widened
   void Add(const EvalCounters& o) {
     rays += o.rays;
     nodesVisited += o.nodesVisited;
@@ -57,7 +56,6 @@ struct EvalCounters {
     merges += o.merges;
     firstHitRays += o.firstHitRays;
     occludedRays += o.occludedRays;
-    childrenSkipped += o.childrenSkipped;
     windowRetries += o.windowRetries;
   }
 };
