@@ -46,23 +46,11 @@
 
 #include "csg/input_error.h"
 #include "primitives/box.h"
-#include "primitives/sphere.h"
-#if __has_include("primitives/cone.h")
 #include "primitives/cone.h"
-#define CSGRT_SCENE_HAVE_CONE 1
-#endif
-#if __has_include("primitives/torus.h")
-#include "primitives/torus.h"
-#define CSGRT_SCENE_HAVE_TORUS 1
-#endif
-#if __has_include("primitives/halfspace.h")
 #include "primitives/halfspace.h"
-#define CSGRT_SCENE_HAVE_HALFSPACE 1
-#endif
-#if __has_include("primitives/triangle.h")
+#include "primitives/sphere.h"
+#include "primitives/torus.h"
 #include "primitives/triangle.h"
-#define CSGRT_SCENE_HAVE_TRIANGLE 1
-#endif
 #if __has_include("primitives/mesh.h") && __has_include("primitives/mesh_io.h")
 #include "primitives/mesh.h"
 #include "primitives/mesh_io.h"
@@ -94,7 +82,6 @@ struct JValue {
   enum class Type : uint8_t { kNull, kBool, kNumber, kString, kArray, kObject };
   Type type = Type::kNull;
   bool boolean = false;
-  bool integer = false;  // the literal had no fraction or exponent
   double number = 0;
   size_t offset = 0;  // where the value starts
   std::string str;
@@ -140,9 +127,9 @@ class TreeBuilder {
     v->boolean = b;
     return true;
   }
-  bool number_integer(int64_t n) { return Number(static_cast<double>(n), true); }
-  bool number_unsigned(uint64_t n) { return Number(static_cast<double>(n), true); }
-  bool number_float(double d, const std::string&) { return Number(d, false); }
+  bool number_integer(int64_t n) { return Number(static_cast<double>(n)); }
+  bool number_unsigned(uint64_t n) { return Number(static_cast<double>(n)); }
+  bool number_float(double d, const std::string&) { return Number(d); }
   bool string(std::string& s) {
     const size_t start = TokenStart();
     JValue* v = Place(JValue::Type::kString, start);
@@ -170,9 +157,11 @@ class TreeBuilder {
     if (const size_t b = msg.find("] "); b != std::string::npos) msg.erase(0, b + 2);
     if (msg.rfind("parse error", 0) == 0)
       if (const size_t c = msg.find(": "); c != std::string::npos) msg.erase(0, c + 2);
-    size_t at = position > 0 ? position - 1 : 0;  // the last character read is the culprit
-    if (ex.id == 406) {  // number overflow: point at the number, not past it
-      at = TokenStart();
+    // Point at the start of the offending token: the lexer has read past it (a whole string,
+    // a number's lookahead), but never beyond the first character that made it fail.
+    const size_t lastRead = position > 0 ? position - 1 : 0;
+    const size_t at = std::min(TokenStart(), lastRead);
+    if (ex.id == 406) {  // number overflow
       msg = "number " + msg.substr(msg.find('\'')) + " is out of range (not finite)";
     }
     failure_ = ParseFailure{at, "JSON " + msg};
@@ -183,11 +172,10 @@ class TreeBuilder {
   const ParseFailure& failure() const { return failure_; }
 
  private:
-  bool Number(double d, bool integer) {
+  bool Number(double d) {
     const size_t start = TokenStart();
     JValue* v = Place(JValue::Type::kNumber, start);
     v->number = d;
-    v->integer = integer;
     size_t e = start;
     while (e < text_.size() &&
            std::string_view("0123456789+-.eE").find(text_[e]) != std::string_view::npos)
@@ -329,6 +317,7 @@ class SceneReader {
                                               /*strict=*/true, /*ignore_comments=*/true);
     if (!ok) Fail(builder.failure().offset, builder.failure().message);
     scene_.path = path_;
+    scene_.format = "json";
     ReadTop(builder.root());
     return std::move(scene_);
   }
@@ -427,7 +416,7 @@ class SceneReader {
   }
   int Count(const JValue& v, const std::string& name, int64_t max, const char* limitName) const {
     const double d = Number(v, name);
-    if (!v.integer || d != std::floor(d))
+    if (d != std::floor(d))  // 800.0 is fine: generators write floats
       Fail(v, Quote(name) + " must be a whole number, got " + Num(d));
     if (d < 1) Fail(v, Quote(name) + " must be at least 1, got " + Num(d));
     if (d > static_cast<double>(max))
@@ -745,7 +734,6 @@ class SceneReader {
                     ToString(hi) + " on every axis");
       return std::make_shared<Box>(lo, hi);
     }
-#ifdef CSGRT_SCENE_HAVE_CONE
     if (k == "cylinder") {
       Fields f(*this, v, "cylinder", {"p0", "p1", "radius", "center", "axis", "height"});
       const double r = Positive(f.Need("radius"), "radius");
@@ -773,8 +761,6 @@ class SceneReader {
       if (p0 == p1) Fail(v, "degenerate cone: \"p0\" and \"p1\" are the same point");
       return std::make_shared<Cone>(p0, p1, r0, r1);
     }
-#endif
-#ifdef CSGRT_SCENE_HAVE_TORUS
     if (k == "torus") {
       Fields f(*this, v, "torus", {"center", "axis", "major", "minor"});
       const Vec3 c = f.Get("center") ? Vector(*f.Get("center"), "center") : Vec3::Zero();
@@ -783,16 +769,12 @@ class SceneReader {
       const double minor = Positive(f.Need("minor"), "minor");
       return std::make_shared<Torus>(c, axis, major, minor);
     }
-#endif
-#ifdef CSGRT_SCENE_HAVE_HALFSPACE
     if (k == "halfspace") {
       Fields f(*this, v, "halfspace", {"normal", "offset"});
       const Vec3 n = NonZeroVector(f.Need("normal"), "normal");
       const double offset = f.Get("offset") ? Number(*f.Get("offset"), "offset") : 0.0;
       return std::make_shared<HalfSpace>(n, offset);
     }
-#endif
-#ifdef CSGRT_SCENE_HAVE_TRIANGLE
     if (k == "triangle") {
       Fields f(*this, v, "triangle", {"vertices"});
       const JValue& vs = f.Need("vertices");
@@ -804,7 +786,6 @@ class SceneReader {
         Fail(vs, "degenerate triangle: the vertices are collinear (zero area)");
       return std::make_shared<Triangle>(p[0], p[1], p[2]);
     }
-#endif
 #ifdef CSGRT_SCENE_HAVE_MESH
     if (k == "mesh") {
       Fields f(*this, v, "mesh", {"file"});
@@ -815,10 +796,14 @@ class SceneReader {
       if (p.is_relative()) p = baseDir_ / p;
       std::error_code ec;
       if (!std::filesystem::is_regular_file(p, ec))
-        Fail(file, "mesh file " + Quote(name) + " not found (looked for " + Quote(p.string()) +
-                       ", relative to the scene file)");
+        Fail(file, "mesh file " + Quote(name) + " not found (looked for \"" +
+                       std::filesystem::absolute(p, ec).string() + "\"" +
+                       "; relative paths start at the scene file's folder)");
       try {
-        return std::make_shared<Mesh>(LoadMesh(p.string()));
+        MeshLimits limits;
+        limits.maxVertices = options_.limits.maxMeshVertices;
+        limits.maxTriangles = options_.limits.maxMeshTriangles;
+        return LoadSolidMesh(p.string(), limits);
       } catch (const InputError& e) {
         // The mesh file's own error, with where the scene uses it.
         throw InputError(e.file(), e.line(), e.column(),
