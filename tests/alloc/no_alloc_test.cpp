@@ -71,5 +71,34 @@ TEST(NoAllocation, SpansPerRayAfterWarmUp) {
   }
 }
 
+TEST(NoAllocation, FirstHitAndOccludedPerRayAfterWarmUp) {
+  for (int n : {3, 300, 3000}) {
+    NodePtr root = CubeMinusSpheres(n, 43);
+    CsgTree tree(*root);
+    EvalScratch scratch;
+    std::mt19937_64 rng(8);
+    std::uniform_real_distribution<double> u(-1.5, 1.5);
+    std::vector<Ray> rays;
+    for (int i = 0; i < 20000; ++i)
+      rays.push_back(Ray{Vec3(u(rng), u(rng), -4), Vec3(u(rng) * 0.1, u(rng) * 0.1, 1)});
+    const Vec3 light(3, 5, -4);
+    auto trace = [&] {
+      size_t blocked = 0;
+      for (const Ray& r : rays) {
+        Boundary b;
+        if (!tree.FirstHit(r, TRange{0, kInf}, &b, scratch)) continue;
+        const Vec3 p = r.At(b.t);
+        blocked += tree.Occluded(Ray{p, light - p}, 1, b.leaf, scratch);
+      }
+      return blocked;
+    };
+    trace();  // warm-up
+    const long before = g_allocations.load();
+    const size_t blocked = trace();
+    EXPECT_EQ(g_allocations.load() - before, 0) << n << " spheres";
+    EXPECT_GT(blocked, 0u);
+  }
+}
+
 }  // namespace
 }  // namespace csgrt
