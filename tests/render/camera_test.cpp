@@ -72,7 +72,7 @@ TEST(Camera, UpIsReorthogonalized) {
   EXPECT_NEAR(cam.right().dot(cam.forward()), 0, 1e-15);
   EXPECT_NEAR(cam.right().dot(cam.up()), 0, 1e-15);
   EXPECT_NEAR(cam.up().norm(), 1, 1e-15);
-  EXPECT_GT(cam.up().y(), 0);  // up keeps its side
+  EXPECT_GT(cam.up().y(), 0);                                   // up keeps its side
   EXPECT_NEAR((cam.right() - Vec3(0, 0, 1)).norm(), 0, 1e-15);  // forward x up
 }
 

@@ -1,7 +1,7 @@
 // The renderer: the seed's checks (disc, depth, inverse square, linearity), shadows without acne,
 // determinism across threads, and what each view leaves out.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
