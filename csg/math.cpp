@@ -23,7 +23,10 @@ bool Bounds3::IntersectP(const Ray& r, TRange range, double* t0, double* t1) con
     double tNear = (lo[i] - r.o[i]) * inv;
     double tFar = (hi[i] - r.o[i]) * inv;
     if (tNear > tFar) std::swap(tNear, tFar);
-    tFar *= 1 + 2 * Gamma(3);  // conservative: never cull a grazing ray by rounding
+    // Conservative: widen both ends by their rounding (pbrt's 2 gamma(3)), relative to their
+    // magnitude so a negative t (hits behind an orthographic eye) widens too.
+    tNear -= 2 * Gamma(3) * std::abs(tNear);
+    tFar += 2 * Gamma(3) * std::abs(tFar);
     a = tNear > a ? tNear : a;
     b = tFar < b ? tFar : b;
     if (a > b) return false;
