@@ -119,11 +119,13 @@ struct ParseFailure {
 // (the tokens that raise no event).
 class TreeBuilder {
  public:
-  TreeBuilder(std::string_view text, size_t maxDepth) : text_(text), maxDepth_(maxDepth) {}
+  TreeBuilder(std::string_view text, size_t maxDepth, size_t maxValues)
+      : text_(text), maxDepth_(maxDepth), maxValues_(maxValues) {}
 
   bool null() { return Leaf(JValue::Type::kNull, 4); }
   bool boolean(bool b) {
     JValue* v = Add(JValue::Type::kBool, b ? 4 : 5);
+    if (!v) return false;
     v->boolean = b;
     return true;
   }
@@ -133,6 +135,7 @@ class TreeBuilder {
   bool string(std::string& s) {
     const size_t start = TokenStart();
     JValue* v = Place(JValue::Type::kString, start);
+    if (!v) return false;
     v->str = std::move(s);
     cursor_ = StringEnd(start);
     return true;
@@ -175,6 +178,7 @@ class TreeBuilder {
   bool Number(double d) {
     const size_t start = TokenStart();
     JValue* v = Place(JValue::Type::kNumber, start);
+    if (!v) return false;
     v->number = d;
     size_t e = start;
     while (e < text_.size() &&
@@ -183,10 +187,7 @@ class TreeBuilder {
     cursor_ = e;
     return true;
   }
-  bool Leaf(JValue::Type t, size_t length) {
-    Add(t, length);
-    return true;
-  }
+  bool Leaf(JValue::Type t, size_t length) { return Add(t, length) != nullptr; }
   JValue* Add(JValue::Type t, size_t length) {
     const size_t start = TokenStart();
     JValue* v = Place(t, start);
@@ -202,6 +203,7 @@ class TreeBuilder {
       return false;
     }
     JValue* v = Place(t, start);
+    if (!v) return false;
     cursor_ = start + 1;
     stack_.push_back(v);
     return true;
@@ -213,7 +215,14 @@ class TreeBuilder {
   }
   // A new value at `start`: the root, the next array element, or the value of the last key.
   // Pointers on the stack stay valid: only the innermost open container grows.
+  // Null (with failure_ set) past the value limit: the tree costs about 170 bytes per value, so
+  // the limit, not the file size, bounds the memory a hostile "[1,1,1,...]" can take.
   JValue* Place(JValue::Type t, size_t start) {
+    if (++values_ > maxValues_) {
+      failure_ = ParseFailure{start, "the document has more than " + std::to_string(maxValues_) +
+                                         " values (LoadOptions::limits.maxJsonValues)"};
+      return nullptr;
+    }
     JValue* v;
     if (stack_.empty()) {
       v = &root_;
@@ -254,6 +263,8 @@ class TreeBuilder {
 
   std::string_view text_;
   size_t maxDepth_;
+  size_t maxValues_;
+  size_t values_ = 0;
   size_t cursor_ = 0;
   JValue root_;
   std::vector<JValue*> stack_;
@@ -312,7 +323,7 @@ class SceneReader {
   }
 
   Scene Read() {
-    TreeBuilder builder(text_, options_.limits.maxDepth);
+    TreeBuilder builder(text_, options_.limits.maxDepth, options_.limits.maxJsonValues);
     const bool ok = nlohmann::json::sax_parse(text_, &builder, nlohmann::json::input_format_t::json,
                                               /*strict=*/true, /*ignore_comments=*/true);
     if (!ok) Fail(builder.failure().offset, builder.failure().message);

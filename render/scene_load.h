@@ -25,6 +25,7 @@ struct SceneLimits {
   int64_t maxPixels = int64_t{1} << 26;       // width * height (67 M, e.g. 8192 x 8192)
   int maxSamples = 4096;                      // image.samples (per pixel)
   size_t maxDepth = 1000;                     // nesting depth of the document (JSON levels)
+  size_t maxJsonValues = 2'000'000;           // numbers, strings, arrays... in a JSON document
   size_t maxNodes = 2'000'000;                // shapes and operators in the scene tree
   size_t maxMeshVertices = 10'000'000;        // per mesh file
   size_t maxMeshTriangles = 10'000'000;       // per mesh file

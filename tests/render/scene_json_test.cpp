@@ -344,6 +344,12 @@ TEST(SceneJson, NestingAndNodeLimits) {
   for (int i = 0; i < 300; ++i) chain = "{\"difference\": [" + chain + ", " + Sphere1() + "]}";
   EXPECT_NO_THROW(ReadJsonScene("{\"scene\": " + chain + "}", "t"));
 
+  // Many values: refused at the first value past the limit (the object and the array count).
+  LoadOptions tenValues;
+  tenValues.limits.maxJsonValues = 10;
+  ExpectErrorAt("{\"scene\": [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]}", "9,", "maxJsonValues",
+                tenValues);
+
   LoadOptions few;
   few.limits.maxNodes = 3;
   const std::string four =
