@@ -48,14 +48,11 @@
 #include "primitives/box.h"
 #include "primitives/cone.h"
 #include "primitives/halfspace.h"
+#include "primitives/mesh.h"
+#include "primitives/mesh_io.h"
 #include "primitives/sphere.h"
 #include "primitives/torus.h"
 #include "primitives/triangle.h"
-#if __has_include("primitives/mesh.h") && __has_include("primitives/mesh_io.h")
-#include "primitives/mesh.h"
-#include "primitives/mesh_io.h"
-#define CSGRT_SCENE_HAVE_MESH 1
-#endif
 
 namespace csgrt {
 
@@ -797,7 +794,6 @@ class SceneReader {
         Fail(vs, "degenerate triangle: the vertices are collinear (zero area)");
       return std::make_shared<Triangle>(p[0], p[1], p[2]);
     }
-#ifdef CSGRT_SCENE_HAVE_MESH
     if (k == "mesh") {
       Fields f(*this, v, "mesh", {"file"});
       const JValue& file = f.Need("file");
@@ -823,8 +819,7 @@ class SceneReader {
         Fail(file, "mesh " + Quote(name) + ": " + e.what());
       }
     }
-#endif
-    Fail(v, "the " + k + " primitive is not available in this build");
+    throw std::logic_error("scene reader: unhandled shape " + k);
   }
 
   // ---- transforms -------------------------------------------------------------------------------
