@@ -1,16 +1,21 @@
 // csgrt: render CSG scenes, print their spans, check them against CGAL.
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "csg/input_error.h"
 #include "render/cli.h"
+#include "render/mit6837_args.h"
 
 #ifndef CSGRT_VERSION
 #define CSGRT_VERSION "unknown"
 #endif
 
-int main(int argc, char** argv) {
+namespace {
+
+int RunCommand(int argc, char** argv) {
   using namespace csgrt;
   CLI::App app{"csgrt " CSGRT_VERSION
                " - an exact CSG ray tracer: renders solids built by union, intersection and "
@@ -44,4 +49,27 @@ int main(int argc, char** argv) {
     return 2;
   }
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // The MIT 6.837 course's flags (-input F -size W H -output F ...) stand for one or more
+  // `csgrt render` runs (render/mit6837_args.h).
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (!csgrt::IsMitCommandLine(args)) return RunCommand(argc, argv);
+  std::vector<std::vector<std::string>> runs;
+  try {
+    runs = csgrt::TranslateMitCommandLine(args);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "csgrt: %s\n", e.what());
+    return 2;
+  }
+  for (std::vector<std::string>& run : runs) {
+    std::vector<char*> v{argv[0]};
+    for (std::string& a : run) v.push_back(a.data());
+    v.push_back(nullptr);
+    if (const int rc = RunCommand(static_cast<int>(v.size() - 1), v.data())) return rc;
+  }
+  return 0;
 }

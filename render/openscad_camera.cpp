@@ -124,11 +124,14 @@ void ApplyOpenScadView(const OpenScadView& view, const Bounds3& bounds, Scene& s
   scene.cameraGiven = true;
 
   if (withLights) {
-    // Eye space: x right, y up, z towards the viewer.
+    // OpenSCAD sets its lights with an identity modelview and keeps gluLookAt in the projection
+    // matrix, so the lights' space is the rotated world before the look-at: x to the right, y
+    // away from the viewer, z up. There the lights are at (-1, -1, 1) (upper left, in front) and
+    // (1, 1, -1).
     const Vec3 right = cam.direction.cross(cam.up).normalized();
     const Vec3 up = cam.up.normalized();
-    const Vec3 back = -cam.direction.normalized();
-    auto world = [&](double x, double y, double z) { return x * right + y * up + z * back; };
+    const Vec3 forward = cam.direction.normalized();
+    auto world = [&](double x, double y, double z) { return x * right + y * forward + z * up; };
     scene.lights.clear();
     for (const Vec3 toLight : {world(-1, -1, 1), world(1, 1, -1)}) {
       Light l;

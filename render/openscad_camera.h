@@ -13,8 +13,8 @@
 // high. Without --camera, OpenSCAD exports with viewall and autocenter on, from $vpr =
 // [55, 0, 25]: distance = (|bbox centre + object_trans| + |bbox diagonal| / 2) / sin(11.25).
 //
-// OpenSCAD lights the model with two directional lights fixed to the camera (eye-space
-// directions towards them (-1, -1, 1) and (1, 1, -1)), diffuse 1, and 0.2 ambient.
+// OpenSCAD lights the model with two directional lights fixed to the camera (towards them: up,
+// left and towards the viewer; and the opposite), diffuse 1, and 0.2 ambient.
 #pragma once
 
 #include <string>
