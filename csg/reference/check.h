@@ -56,7 +56,7 @@ struct CheckRow {
   double tolerance = 0;         // delta used for disagreement
   // Against csgrt-analytic (all methods), for the error-vs-time plot.
   double maxErrorVsAnalytic = 0, meanSymdiffVsAnalytic = 0;
-  size_t resultFacets = 0;  // nef: triangles of the result
+  size_t resultFacets = 0;  // nef: facets (polygons) of the result
   // Rays with a piece excused as running along a face (left out of the error columns).
   size_t raysAlongFaces = 0;
 };
@@ -80,7 +80,8 @@ struct CheckReport {
 // Runs every method on the same rays. Timing (seconds): csgrt-analytic = compiling the tree +
 // the span queries; csgrt-polyhedral = tessellating + building the Mesh BVHs + compiling + the
 // queries; nef = tessellating + building the leaf Nef polyhedra + the booleans and
-// regularizations + the conversion to triangles + the AABB tree + the ray casts.
+// regularizations + collecting the result's facets into a bounding volume hierarchy + the ray
+// casts.
 // progress (may be null) gets a line per finished step.
 CheckReport RunCheck(const Node& root, const CheckOptions& options, std::ostream* progress);
 

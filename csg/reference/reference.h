@@ -74,8 +74,9 @@ struct PolyScene {
 PolyScene Polyhedralize(const Node& root, int level, LeafChoice choice, const Bounds3& worldClip);
 
 // The Nef evaluation of a PolyScene: each leaf's triangles with its transform applied exactly
-// (Epeck), the booleans with regularization after each one (csgrt's operators are regularized
-// too), the result's triangles in an AABB tree. Construction does all of that; Spans casts.
+// (Epeck), the booleans regularized (csgrt's operators are regularized too; unions are merged
+// pairwise, subtrahends united first), the result's facets (polygons with holes, not
+// triangulated) in a bounding volume hierarchy. Construction does all of that; Spans casts.
 class NefSolid {
  public:
   explicit NefSolid(const PolyScene& scene);
@@ -83,11 +84,12 @@ class NefSolid {
   NefSolid(NefSolid&&) noexcept;
   NefSolid& operator=(NefSolid&&) noexcept;
 
-  // The exact spans along r within range, rounded to double at the end: all hits sorted and
-  // deduplicated exactly, every gap classified at its midpoint by Nef point location (a point on
-  // the boundary counts as outside: regularized). Not thread-safe (CGAL's lazy numbers).
+  // The exact spans along r within range, rounded to double at the end: all crossings with the
+  // facets (exact ray/plane points, exact point-in-polygon-with-holes) sorted and deduplicated
+  // exactly, every gap classified at its midpoint by Nef point location (a point on the
+  // boundary counts as outside: regularized). Not thread-safe (CGAL's lazy numbers).
   void Spans(const Ray& r, TRange range, RaySpans& out) const;
-  size_t ResultFacets() const;  // triangles of the result's boundary
+  size_t ResultFacets() const;  // facets of the result's boundary (polygons, maybe with holes)
   bool Empty() const;
 
  private:
