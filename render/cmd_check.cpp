@@ -48,16 +48,19 @@ Command AddCheckCommand(CLI::App& app) {
   sub->add_option("--rays", args->check.rays, "number of rays (default 1000)")
       ->check(CLI::Range(size_t{1}, size_t{100000000}));
   sub->add_option("--seed", args->check.seed, "seed of the random rays (default 1)");
-  sub->add_option("--levels", args->check.levels,
-                  "tessellation levels, comma separated (default 0,1,2,3)")
-      ->delimiter(',')
-      ->check(CLI::Range(0, kMaxTessellationLevel));
+  CLI::Option* levels =
+      sub->add_option("--levels", args->check.levels,
+                      "tessellation levels, comma separated (default 0,1,2,3, without the levels "
+                      "of more than 100000 leaf triangles)")
+          ->delimiter(',')
+          ->check(CLI::Range(0, kMaxTessellationLevel));
   sub->add_option("--csv", args->csv, "CSV output (default check.csv); the PNG goes beside it");
   sub->add_option("--format", args->format, "scene format: " + SupportedSceneFormats());
   sub->add_flag("--no-plot", args->noPlot, "do not draw the PNG");
   sub->add_flag("!--no-bracket", args->check.bracket,
                 "skip the inner/outer bracket check of the analytic spans");
-  return {sub, [args] {
+  return {sub, [args, levels] {
+            args->check.levelsGiven = levels->count() > 0;
             LoadOptions options;
             options.format = args->format;
             const Scene scene = LoadScene(args->scene, options);

@@ -10,6 +10,7 @@
 #include <ostream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 #include "csg/reference/plot_script.h"
 #include "csg/tree.h"
@@ -293,10 +294,32 @@ CheckReport RunCheck(const Node& root, const CheckOptions& options, std::ostream
   // Polyhedral scenes per level (timed: their cost goes to both csgrt-polyhedral and nef).
   std::vector<PolyScene> scenes;
   std::vector<double> tessSeconds;
+  std::vector<int> skipped;
+  size_t skippedFacets = 0;
   for (int level : options.levels) {
     const auto t0 = Clock::now();
-    scenes.push_back(Polyhedralize(root, level, LeafChoice::kOnSurface, report.window));
+    PolyScene scene = Polyhedralize(root, level, LeafChoice::kOnSurface, report.window);
+    if (scene.leaves.empty())
+      throw std::invalid_argument(
+          "reference: the scene has no solid leaf (surfaces such as triangles have no spans and "
+          "no volume): there is nothing Nef can represent to check against");
+    if (!options.levelsGiven && !scenes.empty() &&
+        scene.Facets() > options.defaultLevelFacetBudget) {
+      skipped.push_back(level);
+      skippedFacets = std::max(skippedFacets, scene.Facets());
+      continue;
+    }
+    scenes.push_back(std::move(scene));
     tessSeconds.push_back(Since(t0));
+  }
+  if (!skipped.empty()) {
+    std::string list;
+    for (int l : skipped) list += (list.empty() ? "" : ",") + std::to_string(l);
+    report.notes.push_back("default level(s) " + list + " skipped: up to " +
+                           std::to_string(skippedFacets) + " leaf triangles, more than " +
+                           std::to_string(options.defaultLevelFacetBudget) +
+                           " (Nef would take very long); ask for them with --levels");
+    say("check: " + report.notes.back());
   }
   std::vector<const PolyScene*> sceneRefs;
   for (const PolyScene& s : scenes) sceneRefs.push_back(&s);
@@ -379,8 +402,9 @@ CheckReport RunCheck(const Node& root, const CheckOptions& options, std::ostream
   }
 
   // The bracket: lower(L) <= exact <= upper(L) at the finest level, csgrt-polyhedral on both.
-  if (options.bracket && !options.levels.empty()) {
-    const int level = *std::max_element(options.levels.begin(), options.levels.end());
+  if (options.bracket && !scenes.empty()) {
+    int level = scenes.front().level;
+    for (const PolyScene& s : scenes) level = std::max(level, s.level);
     const PolyScene lower = Polyhedralize(root, level, LeafChoice::kLowerBracket, report.window);
     const PolyScene upper = Polyhedralize(root, level, LeafChoice::kUpperBracket, report.window);
     double unused = 0;
@@ -436,6 +460,7 @@ void PrintTable(const CheckReport& report, std::ostream& out) {
   }
   out << "rounding bound delta = " << std::setprecision(3) << report.delta
       << " (world length); along: rays excused as running along a face (ill-conditioned)\n";
+  for (const std::string& note : report.notes) out << "note: " << note << "\n";
 }
 
 void WriteCsv(const CheckReport& report, std::ostream& out) {

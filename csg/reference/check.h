@@ -40,6 +40,12 @@ struct CheckOptions {
   uint64_t seed = 1;
   std::vector<int> levels = {0, 1, 2, 3};
   bool bracket = true;  // run the bracket check of csgrt-analytic (finest level)
+  // When the levels are the defaults (not asked for), a level whose leaves have more triangles
+  // than this is skipped, and the report says so. Measured on cube_minus_spheres.json (a cube
+  // minus 300 spheres, 200 rays, a loaded 2-core machine): level 2, 96 012 leaf triangles, took
+  // 133 s and 1.2 GB for nef; level 3 has four times the triangles.
+  bool levelsGiven = false;
+  size_t defaultLevelFacetBudget = 100000;
 };
 
 struct CheckRow {
@@ -72,9 +78,10 @@ struct DisagreeingRay {
 struct CheckReport {
   std::vector<CheckRow> rows;
   std::vector<DisagreeingRay> disagreements;
-  Bounds3 window;                 // the compared world box; every ray is clipped to it
-  double delta = 0;               // the rounding bound
-  bool PolyhedralAgrees() const;  // csgrt-polyhedral agrees with nef on every ray
+  Bounds3 window;                  // the compared world box; every ray is clipped to it
+  double delta = 0;                // the rounding bound
+  std::vector<std::string> notes;  // printed under the table (e.g. levels skipped)
+  bool PolyhedralAgrees() const;   // csgrt-polyhedral agrees with nef on every ray
 };
 
 // Runs every method on the same rays. Timing (seconds): csgrt-analytic = compiling the tree +

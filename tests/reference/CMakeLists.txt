@@ -18,3 +18,20 @@ if(TARGET csgrt AND EXISTS ${PROJECT_SOURCE_DIR}/examples/classic.json)
                    --levels 0,1,2 --csv ${CMAKE_CURRENT_BINARY_DIR}/classic_check.csv)
   set_tests_properties(check_command_classic PROPERTIES LABELS cgal)
 endif()
+
+# The two example scenes `csgrt check` failed on: all_primitives.json crashed inside CGAL from
+# level 1 up (a sphere resting on the floor at one vertex); cube_minus_spheres.json (300
+# subtrahends) took ~10 minutes per level before the pairwise unions (now ~20 s for level 0).
+if(TARGET csgrt AND EXISTS ${PROJECT_SOURCE_DIR}/examples/all_primitives.json)
+  add_test(NAME check_command_all_primitives
+           COMMAND csgrt check ${PROJECT_SOURCE_DIR}/examples/all_primitives.json --rays 100
+                   --levels 1 --no-plot --csv ${CMAKE_CURRENT_BINARY_DIR}/all_primitives_check.csv)
+  set_tests_properties(check_command_all_primitives PROPERTIES LABELS cgal TIMEOUT 300)
+endif()
+if(TARGET csgrt AND EXISTS ${PROJECT_SOURCE_DIR}/examples/cube_minus_spheres.json)
+  add_test(NAME check_command_cube_minus_spheres
+           COMMAND csgrt check ${PROJECT_SOURCE_DIR}/examples/cube_minus_spheres.json --rays 100
+                   --levels 0 --no-plot
+                   --csv ${CMAKE_CURRENT_BINARY_DIR}/cube_minus_spheres_check.csv)
+  set_tests_properties(check_command_cube_minus_spheres PROPERTIES LABELS cgal TIMEOUT 300)
+endif()
