@@ -5,9 +5,11 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "csg/input_error.h"
 #include "render/cli.h"
+#include "render/scene_limits_option.h"
 #include "render/scene_load.h"
 #include "render/spans_protocol.h"
 
@@ -20,6 +22,7 @@ Command AddSpansCommand(CLI::App& app) {
     double tmax = std::numeric_limits<double>::infinity();
     std::string format = "auto";
     std::string facets = "exact";
+    std::vector<std::string> limits;  // --limit NAME=VALUE
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -36,6 +39,8 @@ Command AddSpansCommand(CLI::App& app) {
                   "OpenSCAD inputs: exact (true spheres and cylinders) or openscad (tessellated "
                   "as OpenSCAD does, to compare with its exported mesh)")
       ->check(CLI::IsMember({"exact", "openscad"}));
+  sub->add_option("--limit", args->limits,
+                  "Change an input limit, NAME=VALUE (repeatable): " + SceneLimitNames());
   return {sub, [args] {
             if (std::isnan(args->tmin) || std::isnan(args->tmax) || !(args->tmin <= args->tmax))
               throw InputError("<command line>", 0, 0,
@@ -44,6 +49,7 @@ Command AddSpansCommand(CLI::App& app) {
             LoadOptions options;
             options.format = args->format;
             options.facets = args->facets;
+            for (const std::string& a : args->limits) SetSceneLimit(a, &options.limits);
             const Scene scene = LoadScene(args->scene, options);
             const CsgTree tree = CompileSceneTree(scene);
             SpansProtocol protocol(tree, TRange{args->tmin, args->tmax}, "<stdin>");
