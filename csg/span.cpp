@@ -249,6 +249,8 @@ void Complement(const SpanList& a, TRange range, SpanList& out) {
     prev = o;
   }
   out.Append(prev, Boundary{range.max});
+  // Spans of a that reach beyond range would otherwise leave complement pieces outside it.
+  out.Clip(range);
 }
 
 }  // namespace csgrt

@@ -458,7 +458,18 @@ PolyMesh LoadMesh(const std::string& path, const MeshLimits& limits) {
   std::ifstream f(path, std::ios::binary);
   if (!f)
     throw InputError(path, 0, 0, "cannot open the file: " + std::string(std::strerror(errno)));
-  std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  // Read in chunks against the size limit: a hostile path (a device, a growing file) must not
+  // exhaust memory before the parser's own limits apply.
+  std::string data;
+  char buf[1 << 16];
+  while (f.read(buf, sizeof buf) || f.gcount() > 0) {
+    if (data.size() + static_cast<uint64_t>(f.gcount()) > limits.maxFileBytes)
+      throw InputError(path, 0, 0,
+                       "the file is larger than the limit of " +
+                           std::to_string(limits.maxFileBytes) +
+                           " bytes (MeshLimits::maxFileBytes)");
+    data.append(buf, static_cast<size_t>(f.gcount()));
+  }
   if (f.bad()) throw InputError(path, 0, 0, "cannot read the file");
   return ParseMesh(data, format, path, limits);
 }

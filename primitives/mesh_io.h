@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -21,6 +22,7 @@ namespace csgrt {
 struct MeshLimits {
   size_t maxVertices = 10'000'000;
   size_t maxTriangles = 10'000'000;
+  uint64_t maxFileBytes = uint64_t{1} << 30;  // LoadMesh: the file itself (also /dev/zero)
 };
 
 enum class MeshFormat { kObj, kOff, kStl };

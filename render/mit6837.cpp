@@ -464,7 +464,11 @@ class Parser {
     if (p.is_relative()) p = std::filesystem::path(path_).parent_path() / p;
     PolyMesh mesh;
     try {
-      mesh = LoadMesh(p.string());
+      MeshLimits meshLimits;
+      meshLimits.maxVertices = limits_.maxMeshVertices;
+      meshLimits.maxTriangles = limits_.maxMeshTriangles;
+      meshLimits.maxFileBytes = limits_.maxFileBytes;
+      mesh = LoadMesh(p.string(), meshLimits);
     } catch (const InputError& e) {
       Fail(file, std::string("cannot read the mesh: ") + e.what());
     }

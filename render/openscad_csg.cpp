@@ -904,8 +904,11 @@ class Builder {
     double r = a.Number("r", 1);
     if (a.Has("d")) r = a.Number("d", 2) / 2;
     if (!(r > 0) || std::isinf(r)) return nullptr;
-    if (facets_ == OpenScadFacets::kOpenScad)
+    if (facets_ == OpenScadFacets::kOpenScad) {
+      const int64_t n = OpenScadFragments(r, a.Resolution());
+      CheckFacetCount(s, n * ((n + 1) / 2));
       return MeshLeaf(OpenScadSphereMesh(r, a.Resolution()), s);
+    }
     return Leaf(std::make_shared<Sphere>(Vec3::Zero(), r), s);
   }
 
@@ -924,11 +927,21 @@ class Builder {
     if (!(h > 0) || std::isinf(h) || !(r1 >= 0) || !(r2 >= 0) || (r1 == 0 && r2 == 0) ||
         std::isinf(r1) || std::isinf(r2))
       return nullptr;
-    if (facets_ == OpenScadFacets::kOpenScad)
+    if (facets_ == OpenScadFacets::kOpenScad) {
+      CheckFacetCount(s, 2 * int64_t{OpenScadFragments(std::fmax(r1, r2), a.Resolution())});
       return MeshLeaf(OpenScadCylinderMesh(h, r1, r2, center, a.Resolution()), s);
+    }
     const double z1 = center ? -h / 2 : 0, z2 = center ? h / 2 : h;
     if (r1 == r2) return Leaf(std::make_shared<Cylinder>(Vec3(0, 0, z1), Vec3(0, 0, z2), r1), s);
     return Leaf(std::make_shared<Cone>(Vec3(0, 0, z1), Vec3(0, 0, z2), r1, r2), s);
+  }
+
+  // Before tessellating: $fn = 1e9 in a few bytes of text must not allocate a mesh that size.
+  void CheckFacetCount(const Statement& s, int64_t vertices) {
+    if (vertices > static_cast<int64_t>(limits_.maxMeshVertices))
+      Fail(s, s.name + "(): $fn/$fa/$fs give " + std::to_string(vertices) +
+                  " vertices, more than " + std::to_string(limits_.maxMeshVertices) +
+                  " (SceneLimits::maxMeshVertices)");
   }
 
   NodePtr MeshLeaf(PolyMesh mesh, const Statement& s) {

@@ -116,8 +116,13 @@ double OpenScadCosDegrees(double x) {
 
 int OpenScadFragments(double r, const OpenScadResolution& res) {
   if (r < kGridFine || std::isinf(res.fn) || std::isnan(res.fn)) return 3;
-  if (res.fn > 0.0) return static_cast<int>(res.fn >= 3 ? res.fn : 3);
-  return static_cast<int>(std::ceil(std::fmax(std::fmin(360.0 / res.fa, r * 2 * kPi / res.fs), 5)));
+  // Clamped far above any real model (a sphere has about n * n / 2 vertices) so the conversion
+  // to int stays defined for $fn = 1e300 or $fa = $fs = 0; the reader's mesh size limit then
+  // rejects such counts with a message.
+  constexpr double kMaxFragments = 1 << 24;
+  if (res.fn > 0.0) return static_cast<int>(std::fmin(res.fn >= 3 ? res.fn : 3, kMaxFragments));
+  return static_cast<int>(std::fmin(
+      std::ceil(std::fmax(std::fmin(360.0 / res.fa, r * 2 * kPi / res.fs), 5)), kMaxFragments));
 }
 
 PolyMesh OpenScadSphereMesh(double r, const OpenScadResolution& res) {
