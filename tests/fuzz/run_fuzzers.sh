@@ -38,7 +38,7 @@ run_one() {
   cp -n tests/fuzz/corpus/"$h"/* "$dir/corpus/" 2>/dev/null || true
   # -rss_limit_mb and -timeout turn "eats memory" and "hangs" into findings, like crashes.
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    "$build/csgrt_fuzz_$h" "$dir/corpus" -max_total_time="$seconds" -rss_limit_mb=2048 \
+    "$build/tests/fuzz/csgrt_fuzz_$h" "$dir/corpus" -max_total_time="$seconds" -rss_limit_mb=2048 \
     -timeout=10 -max_len=8192 -print_final_stats=1 -artifact_prefix="$dir/crashes/" \
     >"$dir/log.txt" 2>&1 || true
   local execs crashes
@@ -46,7 +46,7 @@ run_one() {
   crashes=$(find "$dir/crashes" -type f | wc -l)
   echo "$h: $execs execs in $seconds s, $crashes crash files (log: $dir/log.txt)"
   if [ "${MERGE:-0}" = 1 ]; then
-    "$build/csgrt_fuzz_$h" -merge=1 tests/fuzz/corpus/"$h" "$dir/corpus" >/dev/null 2>&1 || true
+    "$build/tests/fuzz/csgrt_fuzz_$h" -merge=1 tests/fuzz/corpus/"$h" "$dir/corpus" >/dev/null 2>&1 || true
   fi
 }
 

@@ -1,0 +1,230 @@
+// Issue 8, "nothing lost": csgrt render writes a temporary file beside the output and renames it
+// when complete; SIGINT or SIGTERM during a render leaves no partial file and keeps an earlier
+// output; csgrt writes nothing outside the paths it is given; a missing or read-only output
+// folder is an error before the render starts. All through the csgrt binary.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+std::set<std::string> Listing(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+// A scene with shading and a shadow, so every pixel costs primary and shadow rays.
+const char* kScene = R"({
+  "lights": [ { "point": { "position": [4, 6, 8] } } ],
+  "scene": { "union": [
+    { "difference": [
+      { "box": { "min": [-1, -1, -1], "max": [1, 1, 1] } },
+      { "sphere": { "center": [0, 0, 0], "radius": 1.3 } } ] },
+    { "torus": { "center": [0, 0, 0], "axis": [0, 0, 1], "major": 2, "minor": 0.3 } },
+    { "box": { "min": [-4, -4, -2], "max": [4, 4, -1.5] } } ] }
+})";
+
+class NothingLost : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    binary_ = std::string(CSGRT_BINARY_DIR) + "/csgrt";
+    ASSERT_TRUE(fs::exists(binary_)) << binary_ << " is missing: build the csgrt target first";
+    dir_ = fs::temp_directory_path() /
+           ("csgrt_nothing_lost_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "scenes");
+    fs::create_directories(dir_ / "out");
+    scene_ = (dir_ / "scenes" / "scene.json").string();
+    std::ofstream(scene_) << kScene;
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::permissions(dir_ / "out", fs::perms::owner_all, ec);
+    fs::remove_all(dir_, ec);
+  }
+
+  // Starts csgrt with args (no shell), in working folder cwd, stderr into dir_/stderr.txt.
+  pid_t Start(const std::vector<std::string>& args, const fs::path& cwd) {
+    const std::string err = (dir_ / "stderr.txt").string();
+    const pid_t pid = fork();
+    if (pid == 0) {
+      if (chdir(cwd.c_str()) != 0) _exit(126);
+      const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) dup2(fd, 2);
+      std::vector<char*> argv;
+      argv.push_back(const_cast<char*>(binary_.c_str()));
+      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(binary_.c_str(), argv.data());
+      _exit(127);
+    }
+    return pid;
+  }
+  // Exit status, or -signal when killed by one.
+  static int Wait(pid_t pid) {
+    int st = 0;
+    if (waitpid(pid, &st, 0) != pid) return -1000;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -WTERMSIG(st);
+  }
+  int Run(const std::vector<std::string>& args, const fs::path& cwd) {
+    return Wait(Start(args, cwd));
+  }
+  std::string Stderr() const { return Slurp(dir_ / "stderr.txt"); }
+
+  std::string binary_, scene_;
+  fs::path dir_;
+};
+
+// The render's temporary file (hidden, beside the output) while it runs.
+bool HasTempFile(const fs::path& dir) {
+  for (const std::string& n : Listing(dir))
+    if (n.rfind(".csgrt-", 0) == 0) return true;
+  return false;
+}
+
+void InterruptLongRender(pid_t pid, int sig, const fs::path& outDir, bool* sawTemp) {
+  // Wait until the render is under way (its temporary file exists), then a little longer so the
+  // signal lands among the tiles rather than during loading.
+  const auto t0 = Clock::now();
+  *sawTemp = false;
+  while (Clock::now() - t0 < std::chrono::seconds(60)) {
+    if (HasTempFile(outDir)) {
+      *sawTemp = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  kill(pid, sig);
+}
+
+TEST_F(NothingLost, InterruptKeepsTheEarlierOutputAndLeavesNoTempFile) {
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const fs::path out = dir_ / "out" / "image.png";
+    const std::string earlier = "an earlier render, not to be lost " + std::to_string(sig);
+    std::ofstream(out, std::ios::binary) << earlier;
+    // 4096 x 4096 at 64 samples is about 10^9 primary rays: minutes, far longer than the wait.
+    const std::vector<std::string> args = {"render",    scene_,      "-o",        out.string(),
+                                           "--imgsize", "4096,4096", "--samples", "64"};
+    const auto t0 = Clock::now();
+    const pid_t pid = Start(args, dir_);
+    bool sawTemp = false;
+    InterruptLongRender(pid, sig, dir_ / "out", &sawTemp);
+    const int status = Wait(pid);
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    EXPECT_TRUE(sawTemp) << "the render never created its temporary file";
+    EXPECT_EQ(status, 128 + sig) << Stderr();
+    EXPECT_NE(Stderr().find("interrupted; " + out.string() + " left as it was"), std::string::npos)
+        << Stderr();
+    EXPECT_EQ(Slurp(out), earlier);
+    EXPECT_EQ(Listing(dir_ / "out"), std::set<std::string>{"image.png"});
+    // Stopping is prompt: tiles check the flag, nothing waits for the whole image.
+    EXPECT_LT(seconds, 60) << "the render did not stop soon after the signal";
+  }
+}
+
+TEST_F(NothingLost, InterruptWithoutEarlierOutputLeavesNothing) {
+  const fs::path out = dir_ / "out" / "image.exr";
+  const pid_t pid = Start({"render", scene_, "-o", out.string(), "--imgsize", "4096,4096",
+                           "--samples", "64", "--mode", "distance"},
+                          dir_);
+  bool sawTemp = false;
+  InterruptLongRender(pid, SIGINT, dir_ / "out", &sawTemp);
+  EXPECT_EQ(Wait(pid), 128 + SIGINT) << Stderr();
+  EXPECT_TRUE(Listing(dir_ / "out").empty());
+}
+
+TEST_F(NothingLost, FinishedRenderReplacesTheOutputByRenameAndWritesNothingElse) {
+  fs::create_directories(dir_ / "cwd");
+  const fs::path out = dir_ / "out" / "image.png";
+  std::ofstream(out, std::ios::binary) << "old";
+  // A second name for the old file: a rename leaves it holding the old bytes, an in-place
+  // rewrite would change them.
+  fs::create_hard_link(out, dir_ / "out" / "old-link");
+  ASSERT_EQ(Run({"render", scene_, "-o", out.string(), "--imgsize", "32,24"}, dir_ / "cwd"), 0)
+      << Stderr();
+  EXPECT_EQ(Slurp(dir_ / "out" / "old-link"), "old");
+  EXPECT_EQ(Slurp(out).substr(1, 3), "PNG");
+  EXPECT_EQ(Listing(dir_ / "out"), (std::set<std::string>{"image.png", "old-link"}));
+  // Nothing in the working folder or beside the scene.
+  EXPECT_TRUE(Listing(dir_ / "cwd").empty());
+  EXPECT_EQ(Listing(dir_ / "scenes"), std::set<std::string>{"scene.json"});
+  // A relative output is relative to the working folder, and only it is written.
+  ASSERT_EQ(Run({"render", scene_, "-o", "rel.tga", "--imgsize", "8,8"}, dir_ / "cwd"), 0)
+      << Stderr();
+  EXPECT_EQ(Listing(dir_ / "cwd"), std::set<std::string>{"rel.tga"});
+}
+
+// The output is checked before the scene is even read: a scene path that does not exist would
+// give another message, so seeing the output's message proves the order.
+TEST_F(NothingLost, BadOutputFolderFailsBeforeTheRender) {
+  const std::string noScene = (dir_ / "no-such-scene.json").string();
+  std::ofstream(dir_ / "a-file.txt") << "x";
+  struct Case {
+    std::string output, message;
+  };
+  const Case cases[] = {
+      {(dir_ / "missing" / "image.png").string(), "does not exist"},
+      {(dir_ / "a-file.txt" / "image.png").string(), "does not exist"},
+      {(dir_ / "out").string() + "/", "unknown image type"},
+      {(dir_ / "out" / "image.bmp").string(), "unknown image type"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_EQ(Run({"render", noScene, "-o", c.output}, dir_), 2) << c.output;
+    EXPECT_NE(Stderr().find(c.output + ": "), std::string::npos) << Stderr();
+    EXPECT_NE(Stderr().find(c.message), std::string::npos) << Stderr();
+  }
+  fs::create_directories(dir_ / "out" / "folder.png");
+  EXPECT_EQ(Run({"render", noScene, "-o", (dir_ / "out" / "folder.png").string()}, dir_), 2);
+  EXPECT_NE(Stderr().find("is a folder"), std::string::npos) << Stderr();
+  EXPECT_EQ(Listing(dir_ / "out"), std::set<std::string>{"folder.png"});
+  EXPECT_TRUE(fs::is_empty(dir_ / "out" / "folder.png"));
+}
+
+TEST_F(NothingLost, ReadOnlyOutputFolderFailsBeforeTheRender) {
+  const std::string noScene = (dir_ / "no-such-scene.json").string();
+  if (geteuid() == 0) {
+    // Root writes into a chmod 0555 folder anyway, so use folders no one can create files in:
+    // /proc (a kernel file system) and, when present, /sys.
+    GTEST_LOG_(INFO) << "running as root: chmod cannot make a folder read-only here; testing "
+                        "/proc and /sys instead";
+    for (const std::string dir : {"/proc", "/sys"}) {
+      if (!fs::is_directory(dir)) continue;
+      const std::string out = dir + "/csgrt-test-image.png";
+      EXPECT_EQ(Run({"render", noScene, "-o", out}, dir_), 2) << out;
+      EXPECT_NE(Stderr().find(out + ": "), std::string::npos) << Stderr();
+      EXPECT_EQ(Stderr().find("no-such-scene"), std::string::npos) << Stderr();
+      EXPECT_FALSE(fs::exists(out));
+    }
+    return;
+  }
+  fs::permissions(dir_ / "out", fs::perms::owner_read | fs::perms::owner_exec);
+  const std::string out = (dir_ / "out" / "image.png").string();
+  EXPECT_EQ(Run({"render", noScene, "-o", out}, dir_), 2);
+  EXPECT_NE(Stderr().find(out + ": the output folder"), std::string::npos) << Stderr();
+  EXPECT_NE(Stderr().find("is not writable"), std::string::npos) << Stderr();
+}
+
+}  // namespace
