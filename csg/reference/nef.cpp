@@ -12,6 +12,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
+#include <functional>
 #include <numeric>
 #include <utility>
 #include <vector>
@@ -219,7 +220,7 @@ NefSolid::NefSolid(const PolyScene& scene) : impl_(std::make_unique<Impl>()) {
   // Every facet once (a halffacet and its twin are the same polygon), whatever the volumes on
   // its sides: a facet between two volumes of one mark adds a boundary that changes nothing.
   for (auto f = impl_->nef.halffacets_begin(); f != impl_->nef.halffacets_end(); ++f) {
-    if (&*f > &*f->twin()) continue;
+    if (std::less<const void*>()(&*f->twin(), &*f)) continue;
     Facet facet;
     const K::Plane_3& plane = f->plane();
     facet.a = plane.a();

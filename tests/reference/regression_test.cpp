@@ -17,6 +17,7 @@
 #include "primitives/box.h"
 #include "primitives/mesh.h"
 #include "primitives/sphere.h"
+#include "primitives/torus.h"
 #include "primitives/triangle.h"
 
 namespace csgrt::reference {
@@ -124,6 +125,31 @@ TEST(CheckRegression, DefaultLevelsLeaveOutLevelsTooLargeForNef) {
   o.defaultLevelFacetBudget = 10;
   r = RunCheck(*root, o, nullptr);
   EXPECT_EQ(r.rows.size(), 3u);
+}
+
+// Found by `csgrt check examples/torus.json` (exit 1; a csgrt bug, not the reference's): the
+// ray crosses the level-0 torus mesh within rounding of edge (13, 14), the watertight test gives
+// that crossing to triangle (9, 13, 14), nearly parallel to the ray, whose plane puts it at
+// t = 6.148 instead of 6.334 (the exact crossing, of triangle (13, 18, 14)); Mesh::Spans then
+// merges it with the exit at 6.387 (the 1/cos tolerance of that triangle) into a graze, and the
+// span is lost. Enable when primitives/mesh.cpp computes such a t from a well-conditioned
+// neighbour.
+TEST(CheckRegression, DISABLED_MeshCrossingNearAnEdgeOfANearlyParallelTriangle) {
+  NodePtr root = MakePrimitive(std::make_shared<Torus>(Vec3(0, 0, 0), Vec3(0, 1, 0), 1.2, 0.35));
+  const PolyScene scene =
+      Polyhedralize(*root, 0, LeafChoice::kOnSurface, Bounds3({-2, -1, -2}, {2, 1, 2}));
+  const Ray r{{1.5729648685012589, 3.74172531062933, -5.2432686922989626},
+              {-0.3448696938769984, -0.58844705777219508, 0.73129676222750528}};
+  RaySpans nef, mesh;
+  NefSolid(scene).Spans(r, TRange{0, kInf}, nef);
+  ASSERT_EQ(nef.size(), 1u);
+  SpanList spans;
+  scene.leaves[0].mesh->Spans(r, TRange{0, kInf}, 0, spans);
+  for (const Span& x : spans) mesh.push_back(RaySpan{x.in.t, x.out.t});
+  // The rounding bound of RunCheck (check.h) for this window: |centre| = 0, radius <= 3.
+  const double delta = 64 * kMachineEpsilon * 9;
+  EXPECT_FALSE(Compare(mesh, nef, r, delta).disagree)
+      << "mesh: " << mesh.size() << " spans, nef [" << nef[0].tIn << ", " << nef[0].tOut << "]";
 }
 
 TEST(CheckRegression, OnlySurfacesAreNotRepresentable) {
