@@ -53,20 +53,25 @@ SpanList RandomList(Bytes& in, uint32_t leaf) {
   return s;
 }
 
-// Every point strictly between two consecutive distinct boundary values of the lists, plus one
-// beyond each end: where membership is decided without ties.
-std::vector<double> Probes(std::initializer_list<const SpanList*> lists, TRange range) {
+// Points strictly between two consecutive distinct boundary values of the lists, and one beyond
+// each end: where membership is decided without ties.
+std::vector<double> Probes(const std::vector<const SpanList*>& lists, TRange range) {
   std::vector<double> t = {range.min, range.max};
   for (const SpanList* l : lists)
     for (size_t k = 0; k < 2 * l->size(); ++k) t.push_back(l->BoundaryAt(k).t);
   std::erase_if(t, [](double d) { return !std::isfinite(d); });
   std::sort(t.begin(), t.end());
   t.erase(std::unique(t.begin(), t.end()), t.end());
-  std::vector<double> p;
   if (t.empty()) return {0.0};
-  p.push_back(t.front() - 1);
-  for (size_t i = 0; i + 1 < t.size(); ++i) p.push_back(0.5 * (t[i] + t[i + 1]));
-  p.push_back(t.back() + 1);
+  // Strictly between two values, or the next double beyond an end: at huge magnitudes t + 1 == t
+  // and the midpoint of neighbouring doubles is one of them, which would probe a boundary.
+  std::vector<double> p;
+  auto add = [&](double x, double lo, double hi) {
+    if (std::isfinite(x) && lo < x && x < hi) p.push_back(x);
+  };
+  add(std::nextafter(t.front(), -kInf), -kInf, t.front());
+  for (size_t i = 0; i + 1 < t.size(); ++i) add(0.5 * t[i] + 0.5 * t[i + 1], t[i], t[i + 1]);
+  add(std::nextafter(t.back(), kInf), t.back(), kInf);
   return p;
 }
 
@@ -100,10 +105,18 @@ void SpanListCase(Bytes& in) {
   SpanList all_u;
   UnionAll(ptrs.data(), ptrs.size(), all_u, events);
   CheckSpans(all_u, all, "UnionAll");
-  for (double t : Probes({&all_u}, all)) {
+  std::vector<const SpanList*> probed = ptrs;
+  probed.push_back(&all_u);
+  for (double t : Probes(probed, all)) {
     bool any = false;
     for (const SpanList& l : lists) any = any || l.ContainsT(t);
-    if (all_u.ContainsT(t) != any) Fail("UnionAll membership at " + std::to_string(t));
+    if (all_u.ContainsT(t) != any) {
+      std::string shown;
+      for (const SpanList& l : lists) shown += l.ToString() + " ";
+      char at[64];
+      std::snprintf(at, sizeof at, "%.17g (union says %d)", t, all_u.ContainsT(t) ? 1 : 0);
+      Fail("UnionAll membership at " + std::string(at) + ": " + shown + "-> " + all_u.ToString());
+    }
   }
 
   // Complement and Clip within a window (possibly empty or a point).
