@@ -40,6 +40,11 @@ target_compile_options(csgrt_fp INTERFACE -ffp-contract=off)
 if(CSGRT_SANITIZE)
   add_compile_options(-fsanitize=${CSGRT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${CSGRT_SANITIZE})
+  # gcc 12's -Wmaybe-uninitialized is unreliable under -fsanitize (false reports inside
+  # libstdc++'s std::regex and std::function; see the GCC manual's note on -fsanitize=address).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
