@@ -40,6 +40,50 @@ int ExactSignOfDifferenceOfProducts(double a, double b, double c, double d) {
 
 int Sign(double x) { return (x > 0) - (x < 0); }
 
+void TwoProduct(double a, double b, double* p, double* e) {
+  *p = a * b;
+  *e = std::fma(a, b, -*p);
+}
+
+// Exact sign of d . ((q - o) x (p - o)), the sign the edge function of (p, q) has for the exact
+// ray and vertices (E d_kz^2 = d_kz d . (Q x P) in the permuted axes, whose orientation flips
+// exactly when d_kz < 0). Each difference is split exactly into two doubles, each of the 96
+// products of three into four, and their sum is grown into an expansion as above. For rare
+// use: a crossing within rounding of an edge.
+int ExactEdgeSign(const Vec3& d, const Vec3& o, const Vec3& p, const Vec3& q) {
+  double P[3][2], Q[3][2];
+  for (int i = 0; i < 3; ++i) {
+    TwoSum(p[i], -o[i], &P[i][0], &P[i][1]);
+    TwoSum(q[i], -o[i], &Q[i][0], &Q[i][1]);
+  }
+  double h[96];
+  int n = 0;
+  auto grow = [&](double x) {
+    if (x == 0) return;
+    for (int i = 0; i < n; ++i) TwoSum(x, h[i], &x, &h[i]);
+    h[n++] = x;
+  };
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    // The i-th component of Q x P, times d_i: d_i (Q_j P_k - Q_k P_j).
+    for (int sign : {1, -1}) {
+      const int a = sign > 0 ? j : k, b = sign > 0 ? k : j;
+      for (double qa : Q[a])
+        for (double pb : P[b]) {
+          double x, xe, y, ye;
+          TwoProduct(qa, pb, &x, &xe);
+          TwoProduct(sign * d[i], x, &y, &ye);
+          grow(y), grow(ye);
+          TwoProduct(sign * d[i], xe, &y, &ye);
+          grow(y), grow(ye);
+        }
+    }
+  }
+  for (int i = n - 1; i >= 0; --i)
+    if (h[i] != 0) return h[i] > 0 ? 1 : -1;
+  return 0;
+}
+
 // ---- The crossing rule
 // --------------------------------------------------------------------------- Woop, Benthin & Wald
 // (JCGT 2013): the ray becomes the +z axis after translating by -o, permuting axes and shearing;
@@ -87,10 +131,100 @@ struct RayFrame {
   }
 };
 
-// The crossing of the ray with triangle (v0, v1, v2), if any: t and +1 (entering) / -1.
-bool CrossTriangle(const RayFrame& f, const Vec3& v0, const Vec3& v1, const Vec3& v2,
-                   const Vec3& normal, double* t, int* sign) {
-  const Vec3 a = v0 - f.o, b = v1 - f.o, c = v2 - f.o;
+// A vertex in the ray's frame: (x, y) sheared so the ray is the origin, z = t of its kz plane.
+struct Projected {
+  double x, y, z;
+  double scale;  // |v - o|_inf: the size its rounding errors scale with
+};
+
+Projected Project(const RayFrame& f, const Vec3& v) {
+  const Vec3 a = v - f.o;
+  return {a[f.kx] - f.sx * a[f.kz], a[f.ky] - f.sy * a[f.kz], f.sz * a[f.kz],
+          a.cwiseAbs().maxCoeff()};
+}
+
+// Bound on the error of the edge function of (p, q) against the exact vertices and ray: each
+// sheared coordinate is a few operations on |v - o| (8 roundings of scale cover v - o, the
+// rounded shear factor, its product and the difference), plus the products' own rounding.
+// It depends on the edge alone, so both triangles sharing the edge agree on it.
+double EdgeFunctionError(const Projected& p, const Projected& q) {
+  const double delta = Gamma(8) * std::max(p.scale, q.scale);
+  return delta * (std::abs(p.x) + std::abs(p.y) + std::abs(q.x) + std::abs(q.y)) +
+         Gamma(3) * (std::abs(q.x * p.y) + std::abs(q.y * p.x));
+}
+
+// A triangle seen along the ray. Edge k is the one opposite vertex k, from vertex k+1 to k+2;
+// its edge function e[k] is the (unnormalized) weight of vertex k.
+struct FrameTriangle {
+  Projected p[3];
+  double e[3];
+  double det;
+  double t;      // Woop's t: the mean of the z's weighted by e
+  double error;  // its bound: the weights' errors times the spread of the z's
+};
+
+void Weigh(FrameTriangle& x) {
+  x.det = x.e[0] + x.e[1] + x.e[2];
+  x.t = (x.e[0] * x.p[0].z + x.e[1] * x.p[1].z + x.e[2] * x.p[2].z) / x.det;
+  const double zLo = std::min({x.p[0].z, x.p[1].z, x.p[2].z});
+  const double zHi = std::max({x.p[0].z, x.p[1].z, x.p[2].z});
+  double weightError = 0;
+  for (int k = 0; k < 3; ++k) weightError += EdgeFunctionError(x.p[(k + 1) % 3], x.p[(k + 2) % 3]);
+  x.error = weightError / std::abs(x.det) * (zHi - zLo) + Gamma(4) * std::max(-zLo, zHi);
+}
+
+double EdgeFunction(const Projected& p, const Projected& q) { return q.x * p.y - q.y * p.x; }
+
+int EdgeSignOf(const Projected& p, const Projected& q) {
+  return EdgeSign(EdgeFunction(p, q), p.x, p.y, q.x, q.y);
+}
+
+// t where the ray's line meets edge (p, q) as seen along the ray (the foot of the origin on the
+// projected edge) and its error bound: the foot is off by about delta / |q - p| along the edge,
+// which moves t by that times the edge's slope |dz| / |q - p|. False when the foot is off the
+// segment by more than that (the ray does not pass the edge itself).
+bool AlongEdge(const Projected& p, const Projected& q, double* t, double* err) {
+  const double ex = q.x - p.x, ey = q.y - p.y;
+  const double len2 = ex * ex + ey * ey;
+  if (!(len2 > 0)) return false;
+  const double len = std::sqrt(len2);
+  const double s = -(p.x * ex + p.y * ey) / len2;
+  const double sError = Gamma(16) * std::max(p.scale, q.scale) / len;
+  if (!(s >= -sError && s <= 1 + sError)) return false;
+  *t = p.z + std::clamp(s, 0.0, 1.0) * (q.z - p.z);
+  *err = sError * std::abs(q.z - p.z) + Gamma(8) * std::max(std::abs(p.z), std::abs(q.z));
+  return std::isfinite(*t);
+}
+
+struct MeshView {
+  const std::vector<Vec3>& vertices;
+  const std::vector<std::array<uint32_t, 3>>& triangles;
+  const std::vector<Vec3>& normals;
+  const std::vector<std::array<uint32_t, 3>>& neighbours;  // across edge k of each triangle
+};
+
+// The crossing of the ray with a triangle, if any: t, +1 (entering) / -1, the face and err (see
+// Mesh::Crossing).
+//
+// t is normally Woop's weighted mean of the vertices' z. Its error is that of the weights,
+// (sum of the edge functions' errors) / |det| times the z spread, which explodes in two cases:
+//  - The ray passes within rounding of an edge of a triangle nearly parallel to it (or lying in
+//    its plane). Rounding may then give the crossing to that triangle while the exact ray
+//    crosses its neighbour, and the weights put it anywhere along the nearly parallel face. If
+//    the neighbour across such an edge contains the origin by its two other edges and faces
+//    the same way, the crossing is the neighbour's: its t and face. Failing that, the edge's
+//    own t (AlongEdge) where the ray passes that edge.
+//  - A sliver (a vertex within a tiny distance of the opposite edge's line): t is the edge's t
+//    at the origin's foot plus the opposite vertex's weight times that vertex's height in z
+//    over its own foot on the edge. That is exact in exact arithmetic and has the error of the
+//    small height, not of the long sides.
+// Another form is used only when its bound is clearly (8x) below the weighted mean's, so
+// ordinary triangles keep Woop's t. The crossing rule (which triangles claim the ray, and the
+// sign) is unchanged by this: only t and the face reported move.
+bool CrossTriangle(const RayFrame& f, const MeshView& m, uint32_t face, Mesh::Crossing* out) {
+  const auto& tri = m.triangles[face];
+  const Vec3 a = m.vertices[tri[0]] - f.o, b = m.vertices[tri[1]] - f.o,
+             c = m.vertices[tri[2]] - f.o;
   const double ax = a[f.kx] - f.sx * a[f.kz], ay = a[f.ky] - f.sy * a[f.kz];
   const double bx = b[f.kx] - f.sx * b[f.kz], by = b[f.ky] - f.sy * b[f.kz];
   const double cx = c[f.kx] - f.sx * c[f.kz], cy = c[f.ky] - f.sy * c[f.kz];
@@ -104,17 +238,74 @@ bool CrossTriangle(const RayFrame& f, const Vec3& v0, const Vec3& v1, const Vec3
   const int sw = EdgeSign(w, ax, ay, bx, by);
   if (sw != su) return false;
   // With the axes kept right-handed, a positive projected orientation means d . n < 0.
-  *sign = su;
-  const double det = u + v + w;
-  if (det != 0) {
-    const double az = f.sz * a[f.kz], bz = f.sz * b[f.kz], cz = f.sz * c[f.kz];
-    *t = (u * az + v * bz + w * cz) / det;
-  } else {
+  *out = Mesh::Crossing{0, face, su, 0};
+  if (u + v + w == 0) {
     // The edge functions all rounded to 0 (a triangle tiny against its distance): intersect the
     // plane instead; d . n is not 0 here because the projection has area.
-    *t = normal.dot(a) / normal.dot(f.d);
+    out->t = m.normals[face].dot(a) / m.normals[face].dot(f.d);
+    return std::isfinite(out->t);
   }
-  return std::isfinite(*t);
+  FrameTriangle x;
+  x.p[0] = {ax, ay, f.sz * a[f.kz], a.cwiseAbs().maxCoeff()};
+  x.p[1] = {bx, by, f.sz * b[f.kz], b.cwiseAbs().maxCoeff()};
+  x.p[2] = {cx, cy, f.sz * c[f.kz], c.cwiseAbs().maxCoeff()};
+  x.e[0] = u, x.e[1] = v, x.e[2] = w;
+  Weigh(x);
+  out->t = x.t;
+  if (!std::isfinite(x.t)) return false;
+
+  double best = x.error / 8;
+  for (int k = 0; k < 3; ++k) {
+    const Projected &r = x.p[k], &p = x.p[(k + 1) % 3], &q = x.p[(k + 2) % 3];
+    // No form over this edge can beat the rounding of its vertices' z (an ordinary triangle).
+    if (best <= Gamma(4) * std::max(std::abs(p.z), std::abs(q.z))) continue;
+    const Vec3 &vp = m.vertices[tri[(k + 1) % 3]], &vq = m.vertices[tri[(k + 2) % 3]];
+    // Within rounding of the edge, and the exact ray passes it on the other side: the exact
+    // crossing is not this triangle's.
+    if (std::abs(x.e[k]) <= EdgeFunctionError(p, q) && ExactEdgeSign(f.d, f.o, vp, vq) != su) {
+      // The neighbour: its vertex off the edge, the edge's other end, then this edge's start,
+      // so its edge 0 is the shared one and its edges 1 and 2 must claim the origin with this
+      // crossing's sign.
+      const uint32_t n = m.neighbours[face][k];
+      const auto& nt = m.triangles[n];
+      int j = 0;
+      while (nt[j] == tri[(k + 1) % 3] || nt[j] == tri[(k + 2) % 3]) ++j;
+      FrameTriangle y;
+      y.p[0] = Project(f, m.vertices[nt[j]]), y.p[1] = q, y.p[2] = p;
+      if (EdgeSignOf(y.p[2], y.p[0]) == su && EdgeSignOf(y.p[0], y.p[1]) == su) {
+        y.e[0] = EdgeFunction(y.p[1], y.p[2]);
+        y.e[1] = EdgeFunction(y.p[2], y.p[0]);
+        y.e[2] = EdgeFunction(y.p[0], y.p[1]);
+        Weigh(y);
+        if (y.error < best && std::isfinite(y.t)) {
+          best = y.error;
+          *out = Mesh::Crossing{y.t, n, su, 0};
+          continue;
+        }
+      }
+      // Both triangles sharing the edge compute its t from the same vertices in index order.
+      const bool inOrder = tri[(k + 1) % 3] < tri[(k + 2) % 3];
+      double te, err;
+      if ((inOrder ? AlongEdge(p, q, &te, &err) : AlongEdge(q, p, &te, &err)) && err < best) {
+        best = err;
+        *out = Mesh::Crossing{te, face, su, err};
+      }
+      continue;
+    }
+    // The sliver form over edge k.
+    double tFoot, err;
+    if (!AlongEdge(p, q, &tFoot, &err)) continue;
+    const double ex = q.x - p.x, ey = q.y - p.y;
+    const double sR = ((r.x - p.x) * ex + (r.y - p.y) * ey) / (ex * ex + ey * ey);
+    const double height = r.z - (p.z + sR * (q.z - p.z));
+    const double te = tFoot + x.e[k] / x.det * height;
+    const double sliverErr = 2 * err + EdgeFunctionError(p, q) / std::abs(x.det) * std::abs(height);
+    if (sliverErr < best && std::isfinite(te)) {
+      best = sliverErr;
+      *out = Mesh::Crossing{te, face, su, sliverErr};
+    }
+  }
+  return true;
 }
 
 // Crossings of one query: an inline buffer that covers every ordinary ray, with a heap fallback
@@ -226,6 +417,15 @@ Mesh::Mesh(PolyMesh mesh) : mesh_(std::move(mesh)) {
     for (auto& t : mesh_.triangles) std::swap(t[1], t[2]);
   }
 
+  // Across edge k (from vertex k+1 to k+2) of each triangle: the triangle using it reversed
+  // (the map holds the directions before any flip).
+  neighbours_.resize(nt);
+  for (uint32_t i = 0; i < nt; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t from = mesh_.triangles[i][(k + 1) % 3], to = mesh_.triangles[i][(k + 2) % 3];
+      neighbours_[i][k] = edges.at(reoriented_ ? EdgeKey(from, to) : EdgeKey(to, from));
+    }
+
   normals_.resize(nt);
   for (uint32_t i = 0; i < nt; ++i) {
     const auto& t = mesh_.triangles[i];
@@ -334,18 +534,11 @@ void Mesh::Traverse(const Ray& r, TRange range, Sink&& sink) const {
 
 namespace {
 template <class Buffer>
-void Collect(const Mesh& m, const std::vector<Vec3>& normals, const Ray& r, TRange range,
-             Buffer& buf, const auto& traverse) {
+void Collect(const MeshView& m, const Ray& r, TRange range, Buffer& buf, const auto& traverse) {
   const RayFrame f(r);
-  const auto& tris = m.polymesh().triangles;
-  const auto& vs = m.polymesh().vertices;
   traverse([&](uint32_t i) {
-    const auto& t = tris[i];
-    double th;
-    int s;
-    if (CrossTriangle(f, vs[t[0]], vs[t[1]], vs[t[2]], normals[i], &th, &s) && th >= range.min &&
-        th <= range.max)
-      buf.push_back(Mesh::Crossing{th, i, s});
+    Mesh::Crossing c;
+    if (CrossTriangle(f, m, i, &c) && c.t >= range.min && c.t <= range.max) buf.push_back(c);
   });
 }
 }  // namespace
@@ -353,7 +546,8 @@ void Collect(const Mesh& m, const std::vector<Vec3>& normals, const Ray& r, TRan
 void Mesh::Crossings(const Ray& r, TRange range, std::vector<Crossing>& out) const {
   out.clear();
   if (!r.IsValid()) return;
-  Collect(*this, normals_, r, range, out, [&](auto&& sink) { Traverse(r, range, sink); });
+  Collect(MeshView{mesh_.vertices, mesh_.triangles, normals_, neighbours_}, r, range, out,
+          [&](auto&& sink) { Traverse(r, range, sink); });
   SortCrossings(out.data(), out.data() + out.size());
 }
 
@@ -371,19 +565,22 @@ void Mesh::Crossings(const Ray& r, TRange range, std::vector<Crossing>& out) con
 //
 // Rounding bound: t = T / det is computed from vertex coordinates taken relative to o, so its
 // error is a few ulps of |v - o| <= maxAbs + |o| (in units of |d|), amplified by 1/cos of the
-// angle between the ray and the triangle's normal. 16 ulps covers the dozen operations.
+// angle between the ray and the triangle's normal. 16 ulps covers the dozen operations. A t
+// taken from an edge instead (see CrossTriangle) carries its own bound, Crossing::err.
 void Mesh::Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) const {
   out.clear();
   if (!r.IsValid() || range.Empty()) return;
   CrossingBuffer buf(heapFallbacks_);
   const TRange line{-kInf, kInf};
-  Collect(*this, normals_, r, line, buf, [&](auto&& sink) { Traverse(r, line, sink); });
+  Collect(MeshView{mesh_.vertices, mesh_.triangles, normals_, neighbours_}, r, line, buf,
+          [&](auto&& sink) { Traverse(r, line, sink); });
   SortCrossings(buf.begin(), buf.end());
   const double dn = r.d.norm();
   const double base = Gamma(16) * (maxAbs_ + r.o.cwiseAbs().maxCoeff()) / dn;
   auto cosine = [&](uint32_t f) {
     return std::abs(normals_[f].dot(r.d)) / (normals_[f].norm() * dn);
   };
+  auto bound = [&](const Crossing& x) { return x.err > 0 ? x.err : base / cosine(x.face); };
   auto sharesVertex = [&](uint32_t f, uint32_t g) {
     const auto &a = mesh_.triangles[f], &b = mesh_.triangles[g];
     for (uint32_t x : a)
@@ -407,7 +604,7 @@ void Mesh::Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) const
       const Crossing* const prev = c++;
       if (c == end) break;
       if (c->t != prev->t) {
-        const double tol = base / std::min(cosine(c->face), cosine(prev->face));
+        const double tol = std::max(bound(*c), bound(*prev));
         if (!(c->t - prev->t <= tol)) break;
         bool adjacent = false;
         for (const Crossing* g = first; g != c && !adjacent; ++g)
@@ -435,7 +632,8 @@ bool Mesh::Contains(const Vec3& p) const {
   const Ray r{p, Vec3(0.5257311121191336, 0.6881909602355868, 0.4996491502962813)};
   const TRange ahead{0, kInf};
   CrossingBuffer buf(heapFallbacks_);
-  Collect(*this, normals_, r, ahead, buf, [&](auto&& sink) { Traverse(r, ahead, sink); });
+  Collect(MeshView{mesh_.vertices, mesh_.triangles, normals_, neighbours_}, r, ahead, buf,
+          [&](auto&& sink) { Traverse(r, ahead, sink); });
   int sum = 0;
   for (const Crossing& c : buf)
     if (c.t > 0) sum += c.sign;

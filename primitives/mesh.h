@@ -3,6 +3,7 @@
 // once (see the crossing rule in mesh.cpp).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -20,6 +21,9 @@ class Mesh final : public Primitive {
     double t;
     uint32_t face;
     int sign;
+    // Bound on |t - exact| when t was not taken from the face's own plane (a crossing within
+    // rounding of an edge, or of a sliver); 0 means the face's bound (see Mesh::Spans).
+    double err = 0;
   };
 
   // The mesh must be closed: every edge shared by exactly two triangles that use it in opposite
@@ -67,6 +71,7 @@ class Mesh final : public Primitive {
 
   PolyMesh mesh_;
   std::vector<Vec3> normals_;
+  std::vector<std::array<uint32_t, 3>> neighbours_;  // across edge k (vertex k+1 to k+2)
   std::vector<Node> nodes_;
   std::vector<uint32_t> order_;
   Bounds3 bounds_;

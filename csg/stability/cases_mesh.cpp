@@ -128,12 +128,11 @@ void AddMeshCases(std::vector<StabilityCase>& v) {
         return MeshVersus(CubeMesh(true), *ref::MakeBox(QVec(-1, -1, -1), QVec(1, 1, 1)),
                           AimedAt(pts, 73, 200));
       },
-      "KNOWN FAILURE (primitives/mesh.cpp): t from a 1e-12-area triangle is U*Az+V*Bz+W*Cz over a "
-      "tiny det, so it loses ~1e-6: the +z face of [-1,1]^3 fanned at (0.25,-1+1e-12,1), "
-      "o=(2.8425131160376065,-1.779841151020096,2.5766094285755821), "
-      "d=(-0.89812827900940162,0.194960287755024,-0.39415235714389552) enters at "
-      "4.0000033011286931, exact 4",
-      true);
+      "was a known failure: t from the 1e-12-area triangle's weights (U*Az+V*Bz+W*Cz over a tiny "
+      "det) lost ~1e-6, e.g. o=(2.8425131160376065,-1.779841151020096,2.5766094285755821), "
+      "d=(-0.89812827900940162,0.194960287755024,-0.39415235714389552) entered at "
+      "4.0000033011286931 for 4; primitives/mesh.cpp now takes such a t over the sliver's long "
+      "edge");
 }
 
 }  // namespace csgrt::stability

@@ -129,7 +129,19 @@ Comparison CompareWithReference(const CsgTree& tree, const ref::Solid& solid,
     ++c.rays;
     tree.Spans(r, range, got, scratch);
     std::vector<ref::QSpan> want = RefSpans(solid, r, range);
-    if (mergeSlivers) {
+    // Spans that already agree one by one need no merging: a true span shorter than csgrt's
+    // tolerance at a grazing boundary would otherwise be dropped from csgrt's side only.
+    auto agreesAsIs = [&] {
+      if (got.size() != want.size()) return false;
+      for (size_t i = 0; i < got.size(); ++i)
+        for (int e = 0; e < 2; ++e) {
+          const Boundary& b = e ? got[i].out : got[i].in;
+          const double t = ref::D(e ? want[i].out : want[i].in);
+          if (!(std::abs(b.t - t) <= EndpointTolerance(tree, r, b, scale, roundings))) return false;
+        }
+      return true;
+    };
+    if (mergeSlivers && !agreesAsIs()) {
       // Gaps and spans shorter than the tolerance at a contact: the reference's at cos = 1 (the
       // strictest), csgrt's at the tolerance of their own boundaries.
       const double dn = r.d.norm(), s = std::max(scale, r.o.cwiseAbs().maxCoeff());

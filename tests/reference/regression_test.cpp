@@ -131,10 +131,10 @@ TEST(CheckRegression, DefaultLevelsLeaveOutLevelsTooLargeForNef) {
 // ray crosses the level-0 torus mesh within rounding of edge (13, 14), the watertight test gives
 // that crossing to triangle (9, 13, 14), nearly parallel to the ray, whose plane puts it at
 // t = 6.148 instead of 6.334 (the exact crossing, of triangle (13, 18, 14)); Mesh::Spans then
-// merges it with the exit at 6.387 (the 1/cos tolerance of that triangle) into a graze, and the
-// span is lost. Enable when primitives/mesh.cpp computes such a t from a well-conditioned
-// neighbour.
-TEST(CheckRegression, DISABLED_MeshCrossingNearAnEdgeOfANearlyParallelTriangle) {
+// merged it with the exit at 6.387 (the 1/cos tolerance of that triangle) into a graze, and the
+// span was lost. primitives/mesh.cpp now gives a crossing within rounding of an edge, which the
+// exact ray passes on the other side, to the neighbour there (tests/primitives/mesh_edge_test.cpp).
+TEST(CheckRegression, MeshCrossingNearAnEdgeOfANearlyParallelTriangle) {
   NodePtr root = MakePrimitive(std::make_shared<Torus>(Vec3(0, 0, 0), Vec3(0, 1, 0), 1.2, 0.35));
   const PolyScene scene =
       Polyhedralize(*root, 0, LeafChoice::kOnSurface, Bounds3({-2, -1, -2}, {2, 1, 2}));
