@@ -87,17 +87,22 @@ struct Bounds3 {
   // The same test with the ray's reciprocal direction precomputed (invDir = r.d.cwiseInverse(),
   // the very quotients the test above forms), for loops over many boxes: equal results, no
   // divisions.
+  // Written without branches (selects, min, max) for the BVH loops; the same operations in the
+  // same order as the test above. Once a > b no later axis can undo it, so one check at the end.
   bool IntersectP(const Ray& r, const Vec3& invDir, TRange range, double* t0, double* t1) const {
     double a = range.min, b = range.max;
     for (int i = 0; i < 3; ++i) {
-      double tNear = (lo[i] - r.o[i]) * invDir[i];
-      double tFar = (hi[i] - r.o[i]) * invDir[i];
-      if (tNear > tFar) std::swap(tNear, tFar);
-      tFar *= 1 + 2 * Gamma(3);
+      const double tLo = (lo[i] - r.o[i]) * invDir[i];
+      const double tHi = (hi[i] - r.o[i]) * invDir[i];
+      const bool swap = tLo > tHi;  // false when either is NaN, as std::swap above is skipped
+      double tNear = swap ? tHi : tLo;
+      double tFar = swap ? tLo : tHi;
+      tNear -= 2 * Gamma(3) * std::abs(tNear);
+      tFar += 2 * Gamma(3) * std::abs(tFar);
       a = tNear > a ? tNear : a;
       b = tFar < b ? tFar : b;
-      if (a > b) return false;
     }
+    if (a > b) return false;
     if (t0) *t0 = a;
     if (t1) *t1 = b;
     return true;

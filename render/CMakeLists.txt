@@ -14,15 +14,33 @@ foreach(_d ${_oiio_inc})
   endif()
 endforeach()
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_keep}")
+# Global: the golden-image tests compare images with OpenImageIO directly.
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES IMPORTED_GLOBAL TRUE)
 
-# The renderer library: every render/*.cpp but the command's entry point and the subcommands
-# that need optional parts (the CGAL reference, the stability suite).
+# The image module: the only code that links OpenImageIO, loaded at run time when an image is
+# read or written (render/image_module_abi.h says why).
+set(CSGRT_MODULE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/csgrt)
+add_library(csgrt_oiio MODULE oiio_module.cpp)
+target_include_directories(csgrt_oiio PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(csgrt_oiio PRIVATE OpenImageIO::OpenImageIO csgrt_warnings)
+set_target_properties(csgrt_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS csgrt_oiio LIBRARY DESTINATION ${CSGRT_MODULE_INSTALL_DIR})
+
+# The renderer library: every render/*.cpp but the command's entry point, the image module and
+# the subcommands that need optional parts (the CGAL reference, the stability suite).
 file(GLOB CSGRT_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER CSGRT_RENDER_SOURCES EXCLUDE REGEX "/(main|cmd_check|cmd_stability)\\.cpp$")
+list(FILTER CSGRT_RENDER_SOURCES EXCLUDE REGEX "/(main|cmd_check|cmd_stability|oiio_module)\\.cpp$")
 add_library(csgrt_render STATIC ${CSGRT_RENDER_SOURCES})
 target_link_libraries(csgrt_render
-  PUBLIC csgrt::core OpenImageIO::OpenImageIO TBB::tbb nlohmann_json::nlohmann_json CLI11::CLI11
+  PUBLIC csgrt::core TBB::tbb nlohmann_json::nlohmann_json CLI11::CLI11 ${CMAKE_DL_LIBS}
   PRIVATE csgrt_warnings)
+add_dependencies(csgrt_render csgrt_oiio)
+# Where image_module.cpp looks for the module: relative to the installed program, and the build.
+file(RELATIVE_PATH _module_from_bin ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${CSGRT_MODULE_INSTALL_DIR})
+set_source_files_properties(image_module.cpp PROPERTIES COMPILE_DEFINITIONS
+  "CSGRT_MODULE_DIR_FROM_BIN=\"${_module_from_bin}\";CSGRT_MODULE_BUILD_PATH=\"$<TARGET_FILE:csgrt_oiio>\"")
 
 add_executable(csgrt main.cpp)
 target_compile_definitions(csgrt PRIVATE CSGRT_VERSION="${PROJECT_VERSION}")

@@ -9,6 +9,7 @@
 #include "render/camera.h"
 #include "render/cli.h"
 #include "render/image_io.h"
+#include "render/image_module.h"
 #include "render/openscad_camera.h"
 #include "render/progress.h"
 #include "render/renderer.h"
@@ -184,6 +185,10 @@ int Run(const RenderCommandOptions& o) {
   }
   view.viewall = o.viewall;
   view.autocenter = o.autocenter;
+
+  // The image module (OpenImageIO and its ~260 libraries) loads while the scene is read and
+  // rendered; the write waits for it only if it is not ready by then.
+  PreloadImageModule();
 
   const auto t0 = Clock::now();
   LoadOptions readerOptions = loadOptions;

@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -12,6 +11,8 @@
 #include <memory>
 #include <stdexcept>
 #include <vector>
+
+#include "render/image_module.h"
 
 namespace csgrt {
 
@@ -87,38 +88,39 @@ const char* OiioFormatName(ImageFormat f) {
 }
 
 void WriteAs(const std::string& path, ImageFormat format, const Image& img, PixelEncoding enc) {
-  auto out = OIIO::ImageOutput::create(OiioFormatName(format));
-  if (!out) throw std::runtime_error(path + ": OpenImageIO cannot write " + OiioFormatName(format));
   int channels = img.channels;
   // JPEG and TGA have no one-channel float: widen grey to RGB for JPEG readers that expect it.
   const bool widen = channels == 1 && format == ImageFormat::kJpeg;
   if (widen) channels = 3;
   const bool isFloat = IsFloatFormat(format);
-  OIIO::ImageSpec spec(img.width, img.height, channels,
-                       isFloat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-  if (channels == 1) spec.channelnames = {isFloat ? "Z" : "Y"};
-  spec.attribute("oiio:ColorSpace", isFloat || enc == PixelEncoding::kLinear ? "Linear" : "sRGB");
-  spec.attribute("Software", "csgrt");
-  if (format == ImageFormat::kJpeg) spec.attribute("CompressionQuality", 95);
+  CsgrtImageWriteRequest rq{};
+  rq.path = path.c_str();
+  rq.format = OiioFormatName(format);
+  rq.width = img.width;
+  rq.height = img.height;
+  rq.channels = channels;
+  rq.isFloat = isFloat;
+  rq.colorSpace = isFloat || enc == PixelEncoding::kLinear ? "Linear" : "sRGB";
+  rq.channelName = channels == 1 ? (isFloat ? "Z" : "Y") : nullptr;
+  rq.jpegQuality = 95;
   // zlib's fastest level: several times faster than the default 6 on a 1920x1080 render, for
   // files a little larger (renders are mostly flat colour, which compresses well anyway).
-  if (format == ImageFormat::kPng) spec.attribute("png:compressionLevel", 1);
-  if (!out->open(path, spec)) throw std::runtime_error(path + ": cannot write: " + out->geterror());
-  bool ok;
-  const size_t n = static_cast<size_t>(img.width) * img.height;
+  rq.pngCompressionLevel = 1;
+  std::vector<uint8_t> bytes;
   if (isFloat) {
-    ok = out->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data());
+    rq.pixels = img.pixels.data();
   } else {
-    std::vector<uint8_t> bytes(n * channels);
+    const size_t n = static_cast<size_t>(img.width) * img.height;
+    bytes.resize(n * channels);
     const ByteEncoder ToByte(enc);
     for (size_t i = 0; i < n; ++i)
       for (int c = 0; c < channels; ++c)
         bytes[i * channels + c] = ToByte(img.pixels[i * img.channels + (widen ? 0 : c)]);
-    ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
+    rq.pixels = bytes.data();
   }
-  const std::string err = ok ? std::string() : out->geterror();
-  if (!out->close() || !ok)
-    throw std::runtime_error(path + ": cannot write: " + (err.empty() ? out->geterror() : err));
+  char error[1024];
+  if (!GetImageModule().write(&rq, error, sizeof error))
+    throw std::runtime_error(path + ": " + error);
 }
 
 }  // namespace
@@ -131,13 +133,15 @@ void WriteImage(const std::string& path, const Image& img, PixelEncoding enc) {
 }
 
 Image ReadImage(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw std::runtime_error(path + ": cannot read: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  Image img(spec.width, spec.height, spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
-    throw std::runtime_error(path + ": cannot read: " + in->geterror());
-  in->close();
+  const ImageModule& m = GetImageModule();
+  int w = 0, h = 0, c = 0;
+  float* data = nullptr;
+  char error[1024];
+  if (!m.read(path.c_str(), &w, &h, &c, &data, error, sizeof error))
+    throw std::runtime_error(path + ": " + error);
+  Image img(w, h, c);
+  std::copy(data, data + img.pixels.size(), img.pixels.begin());
+  m.free(data);
   return img;
 }
 

@@ -1,16 +1,13 @@
 #include "render/renderer.h"
 
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/global_control.h>
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "render/shading.h"
+#include "render/tile_scheduler.h"
 
 namespace csgrt {
 
@@ -114,7 +111,12 @@ Image Renderer::Render(RenderStats* stats) const {
       tiles.push_back(
           {x, y, std::min(x + ts, settings_.width), std::min(y + ts, settings_.height)});
 
-  tbb::enumerable_thread_specific<TraceScratch> scratch;
+  const int threads = settings_.threads > 0 ? settings_.threads : DefaultThreadCount();
+  // One scratch per worker, each on its own cache lines (the ray counters change per ray).
+  struct alignas(64) WorkerScratch {
+    TraceScratch s;
+  };
+  std::vector<WorkerScratch> scratch(static_cast<size_t>(threads));
   std::atomic<bool> cancelled{false};
   const double invCount = 1.0 / grid.count();
 
@@ -182,35 +184,24 @@ Image Renderer::Render(RenderStats* stats) const {
       }
   };
 
-  auto body = [&](const tbb::blocked_range<size_t>& range) {
-    TraceScratch& s = scratch.local();
-    for (size_t i = range.begin(); i != range.end(); ++i) {
-      if (settings_.cancel && settings_.cancel->load(std::memory_order_relaxed)) {
-        cancelled.store(true, std::memory_order_relaxed);
-        return;
-      }
-      if (mode == RenderMode::kDistance)
-        distanceTile(tiles[i], s);
-      else
-        shadedTile(tiles[i], s);
-      if (settings_.tilesDone) settings_.tilesDone->fetch_add(1, std::memory_order_relaxed);
+  auto tile = [&](size_t i, int worker) {
+    if (settings_.cancel && settings_.cancel->load(std::memory_order_relaxed)) {
+      cancelled.store(true, std::memory_order_relaxed);
+      return;
     }
+    TraceScratch& s = scratch[worker].s;
+    if (mode == RenderMode::kDistance)
+      distanceTile(tiles[i], s);
+    else
+      shadedTile(tiles[i], s);
+    if (settings_.tilesDone) settings_.tilesDone->fetch_add(1, std::memory_order_relaxed);
   };
-
-  const int threads = settings_.threads > 0 ? settings_.threads : tbb::info::default_concurrency();
-  // global_control lifts TBB's default worker limit (the core count) when more threads are
-  // asked for; the arena keeps this render to exactly that many.
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                            static_cast<size_t>(threads));
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 1), body,
-                      tbb::simple_partitioner());
-  });
+  ForEachTile(tiles.size(), threads, tile);
 
   if (stats) {
     *stats = RenderStats{};
-    for (const TraceScratch& s : scratch) {
+    for (const WorkerScratch& w : scratch) {
+      const TraceScratch& s = w.s;
       stats->primaryRays += s.primaryRays;
       stats->shadowRays += s.shadowRays;
       stats->eval.Add(s.eval.counters);

@@ -29,6 +29,7 @@ if(TARGET csgrt_render)
   csgrt_test_dir(render csgrt_render)
   add_dependencies(csgrt_render_tests csgrt)  # the command tests run ./csgrt
   csgrt_test_dir(golden csgrt_render)
+  target_link_libraries(csgrt_golden_tests PRIVATE OpenImageIO::OpenImageIO)
 endif()
 
 # Further suites register themselves in their own CMakeLists (render, reference, ...).

@@ -227,4 +227,28 @@ TEST_F(NothingLost, ReadOnlyOutputFolderFailsBeforeTheRender) {
   EXPECT_NE(Stderr().find("is not writable"), std::string::npos) << Stderr();
 }
 
+// OpenImageIO lives in a module loaded at run time (render/image_module.h); when it cannot be
+// loaded the render fails with a message naming it, and the earlier output stays as it was.
+TEST_F(NothingLost, MissingImageModuleKeepsTheEarlierOutput) {
+  const fs::path out = dir_ / "out" / "image.png";
+  std::ofstream(out, std::ios::binary) << "an earlier render";
+  const std::string missing = (dir_ / "no-such-module.so").string();
+  ASSERT_EQ(setenv("CSGRT_IMAGE_MODULE", missing.c_str(), 1), 0);
+  const int status = Run({"render", scene_, "-o", out.string(), "--imgsize", "16,16"}, dir_);
+  unsetenv("CSGRT_IMAGE_MODULE");
+  EXPECT_EQ(status, 2) << Stderr();
+  EXPECT_NE(Stderr().find("cannot load csgrt's image module"), std::string::npos) << Stderr();
+  EXPECT_NE(Stderr().find(missing + " (no such file)"), std::string::npos) << Stderr();
+  EXPECT_EQ(Slurp(out), "an earlier render");
+  EXPECT_EQ(Listing(dir_ / "out"), std::set<std::string>{"image.png"});
+}
+
+// Commands that write no image never load OpenImageIO, so a broken module does not stop them.
+TEST_F(NothingLost, CommandsWithoutImagesDoNotNeedTheImageModule) {
+  ASSERT_EQ(setenv("CSGRT_IMAGE_MODULE", (dir_ / "no-such-module.so").c_str(), 1), 0);
+  const int status = Run({"--version"}, dir_);
+  unsetenv("CSGRT_IMAGE_MODULE");
+  EXPECT_EQ(status, 0) << Stderr();
+}
+
 }  // namespace
