@@ -1,7 +1,9 @@
 #include "csg/tree.h"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace csgrt {
 
@@ -29,6 +31,13 @@ struct CsgTree::Operand {
 };
 
 namespace {
+
+// Subtrees up to this many levels are evaluated by recursion (a few hundred bytes of stack per
+// level, well inside a worker thread's stack); taller ones, such as a right-nested difference
+// chain A - (B - (C - ...)) which does not flatten, by an explicit stack.
+constexpr uint32_t kMaxRecursiveHeight = 512;
+// Scratch lists of the tall nodes' tasks up to this many spans are kept between rays.
+constexpr size_t kKeptTallListCapacity = 64;
 
 // Up to this many subtrahends crossing a ray are subtracted one at a time (each narrowing the
 // window for the next, and stopping once nothing is left); beyond it they are united first.
@@ -73,49 +82,15 @@ int32_t CsgTree::AddOperator(NodeKind kind, std::vector<int32_t> children) {
     op.bvh = std::make_unique<Bvh>(b);
     ++stats_.bvhNodes;
   }
+  for (int32_t c : op.children) op.height = std::max(op.height, nodes_[c].height + 1);
   ++stats_.operators;
   nodes_.push_back(std::move(op));
   return static_cast<int32_t>(nodes_.size() - 1);
 }
 
-int32_t CsgTree::Compile(const Operand& o, bool underSolidOp, size_t depth) {
-  const Node& n = *o.node;
-  ++stats_.inputNodes;
-  depth_ = std::max(depth_, depth);
-
-  if (n.kind == NodeKind::kPrimitive) {
-    const Primitive& p = *n.primitive;
-    CompiledLeaf leaf;
-    leaf.primitive = n.primitive;
-    leaf.worldFromObject = o.worldFromNode;
-    leaf.objectFromWorld = o.worldFromNode.Inverse();
-    leaf.identity = o.worldFromNode.IsIdentity();
-    leaf.material = o.forcedMaterial != kNoMaterial ? o.forcedMaterial : o.material;
-    leaf.worldBounds = o.worldFromNode.Apply(p.Bounds());
-    leaf.origin = n.origin;
-    leaves_.push_back(std::move(leaf));
-    const uint32_t id = static_cast<uint32_t>(leaves_.size() - 1);
-    if (!p.IsSolid()) {
-      if (underSolidOp)
-        throw std::invalid_argument(Where(n) + "a " + std::string(p.Name()) +
-                                    " is a surface, not a solid: it cannot be an operand of an "
-                                    "intersection or a difference");
-      surfaces_.push_back(id);
-      return -1;
-    }
-    OpNode op;
-    op.kind = NodeKind::kPrimitive;
-    op.leaf = id;
-    op.bounds = leaves_[id].worldBounds;
-    nodes_.push_back(std::move(op));
-    return static_cast<int32_t>(nodes_.size() - 1);
-  }
-
-  if (n.children.empty()) return -1;  // an empty operator is the empty set
-
-  // Gather the operands, splicing same-operator children into this node (iteratively: a
-  // 10^4-deep chain of unions must not recurse here). For a difference, the minuend chain
-  // (((A - B) - C) - D) flattens to A - B - C - D, and unions among the subtrahends flatten too.
+// Iterative, with an explicit stack of operator frames: a right-nested chain such as
+// A - (B - (C - ...)) does not flatten, and 10^5 levels must not overflow the call stack.
+int32_t CsgTree::Compile(const Operand& root, bool underSolidOp, size_t depth) {
   auto childOperand = [&](const Operand& parent, const Node& c) {
     return Operand{&c, parent.worldFromNode * c.transform,
                    c.material != kNoMaterial ? c.material : parent.material, parent.forcedMaterial};
@@ -123,6 +98,9 @@ int32_t CsgTree::Compile(const Operand& o, bool underSolidOp, size_t depth) {
   auto spliceable = [&](const Node& c, NodeKind kind) {
     return options_.flatten && c.kind == kind && !c.children.empty() && !c.cutsTakeMinuendMaterial;
   };
+  // Gathers the operands, splicing same-operator children into this node. For a difference, the
+  // minuend chain (((A - B) - C) - D) flattens to A - B - C - D, and unions among the
+  // subtrahends flatten too.
   auto gather = [&](const Operand& parent, NodeKind kind, size_t from,
                     std::vector<Operand>& outOps) {
     std::vector<Operand> stack;
@@ -142,62 +120,140 @@ int32_t CsgTree::Compile(const Operand& o, bool underSolidOp, size_t depth) {
     }
   };
 
-  const bool solidOp = n.kind != NodeKind::kUnion;
-  std::vector<Operand> operands;
-  if (n.kind == NodeKind::kDifference) {
-    // Walk down the minuend chain, collecting each level's subtrahends (innermost level first,
-    // which keeps the children in the order they were written).
-    std::vector<Operand> chain{o};
-    while (true) {
-      const Operand& top = chain.back();
-      const Node& m = *top.node->children[0];
-      if (!spliceable(m, NodeKind::kDifference) || top.node->cutsTakeMinuendMaterial) break;
-      ++stats_.flattened;
-      ++stats_.inputNodes;
-      chain.push_back(childOperand(top, m));
-    }
-    const Operand& innermost = chain.back();
-    operands.push_back(childOperand(innermost, *innermost.node->children[0]));
-    for (size_t k = chain.size(); k-- > 0;) {
-      Operand level = chain[k];
-      if (level.node->cutsTakeMinuendMaterial) {
-        const Node& m = *level.node->children[0];
-        level.forcedMaterial = m.material != kNoMaterial ? m.material : level.material;
-      }
-      gather(level, NodeKind::kUnion, 1, operands);
-    }
-  } else {
-    gather(o, n.kind, 0, operands);
-  }
+  struct Frame {
+    NodeKind kind;
+    size_t depth;
+    std::vector<Operand> operands;
+    size_t next = 0;  // operands[next - 1] is the one being compiled
+    std::vector<int32_t> kids;
+  };
+  std::vector<Frame> frames;
+  int32_t result = -1;  // the compiled index of the operand finished last (-1: empty)
 
-  std::vector<int32_t> kids;
-  kids.reserve(operands.size());
-  for (size_t i = 0; i < operands.size(); ++i) {
-    const int32_t c = Compile(operands[i], solidOp, depth + 1);
-    if (c < 0) {
-      // An empty operand: it vanishes from a union and from a difference's subtrahends, empties
-      // an intersection, and empties a difference when it is the minuend.
-      if (n.kind == NodeKind::kIntersection || (n.kind == NodeKind::kDifference && i == 0)) {
-        ++stats_.foldedEmpty;
-        return -1;
+  // Starts one operand: a leaf or an empty operator is done at once (true, in result); an
+  // operator gets a frame.
+  auto start = [&](const Operand& o, bool solidParent, size_t d) {
+    const Node& n = *o.node;
+    ++stats_.inputNodes;
+    depth_ = std::max(depth_, d);
+    if (n.kind == NodeKind::kPrimitive) {
+      const Primitive& p = *n.primitive;
+      CompiledLeaf leaf;
+      leaf.primitive = n.primitive;
+      leaf.worldFromObject = o.worldFromNode;
+      leaf.objectFromWorld = o.worldFromNode.Inverse();
+      leaf.identity = o.worldFromNode.IsIdentity();
+      leaf.material = o.forcedMaterial != kNoMaterial ? o.forcedMaterial : o.material;
+      leaf.worldBounds = o.worldFromNode.Apply(p.Bounds());
+      leaf.origin = n.origin;
+      leaves_.push_back(std::move(leaf));
+      const uint32_t id = static_cast<uint32_t>(leaves_.size() - 1);
+      if (!p.IsSolid()) {
+        if (solidParent)
+          throw std::invalid_argument(Where(n) + "a " + std::string(p.Name()) +
+                                      " is a surface, not a solid: it cannot be an operand of an "
+                                      "intersection or a difference");
+        surfaces_.push_back(id);
+        result = -1;
+        return true;
       }
+      OpNode op;
+      op.kind = NodeKind::kPrimitive;
+      op.leaf = id;
+      op.bounds = leaves_[id].worldBounds;
+      nodes_.push_back(std::move(op));
+      result = static_cast<int32_t>(nodes_.size() - 1);
+      return true;
+    }
+    if (n.children.empty()) {  // an empty operator is the empty set
+      result = -1;
+      return true;
+    }
+    Frame f{n.kind, d, {}, 0, {}};
+    if (n.kind == NodeKind::kDifference) {
+      // Walk down the minuend chain, collecting each level's subtrahends (innermost level
+      // first, which keeps the children in the order they were written).
+      std::vector<Operand> chain{o};
+      while (true) {
+        const Operand& top = chain.back();
+        const Node& m = *top.node->children[0];
+        if (!spliceable(m, NodeKind::kDifference) || top.node->cutsTakeMinuendMaterial) break;
+        ++stats_.flattened;
+        ++stats_.inputNodes;
+        chain.push_back(childOperand(top, m));
+      }
+      const Operand& innermost = chain.back();
+      f.operands.push_back(childOperand(innermost, *innermost.node->children[0]));
+      for (size_t k = chain.size(); k-- > 0;) {
+        Operand level = chain[k];
+        if (level.node->cutsTakeMinuendMaterial) {
+          const Node& m = *level.node->children[0];
+          level.forcedMaterial = m.material != kNoMaterial ? m.material : level.material;
+        }
+        gather(level, NodeKind::kUnion, 1, f.operands);
+      }
+    } else {
+      gather(o, n.kind, 0, f.operands);
+    }
+    f.kids.reserve(f.operands.size());
+    frames.push_back(std::move(f));
+    return false;
+  };
+
+  if (start(root, underSolidOp, depth)) return result;
+  bool returned = false;  // result holds the operand frames.back() is waiting for
+  while (!frames.empty()) {
+    Frame& f = frames.back();
+    if (returned) {
+      returned = false;
+      const int32_t c = result;
+      const size_t i = f.next - 1;
+      bool folded = false;
+      if (c < 0) {
+        // An empty operand: it vanishes from a union and from a difference's subtrahends,
+        // empties an intersection, and empties a difference when it is the minuend.
+        if (f.kind == NodeKind::kIntersection || (f.kind == NodeKind::kDifference && i == 0)) {
+          ++stats_.foldedEmpty;
+          folded = true;
+        }
+      } else if (options_.prune && f.kind == NodeKind::kDifference && i > 0 &&
+                 !nodes_[f.kids[0]].bounds.Overlaps(nodes_[c].bounds)) {
+        ++stats_.droppedSubtrahends;
+      } else {
+        f.kids.push_back(c);
+      }
+      if (folded) {
+        frames.pop_back();
+        result = -1;
+        returned = true;
+        continue;
+      }
+    }
+    if (f.next < f.operands.size()) {
+      const Operand o = f.operands[f.next++];
+      const bool solidOp = f.kind != NodeKind::kUnion;
+      const size_t d = f.depth + 1;
+      returned = start(o, solidOp, d);  // may push a frame (f is not used after this)
       continue;
     }
-    if (options_.prune && n.kind == NodeKind::kDifference && i > 0 &&
-        !nodes_[kids[0]].bounds.Overlaps(nodes_[c].bounds)) {
-      ++stats_.droppedSubtrahends;
-      continue;
+    // Every operand compiled: the node itself.
+    const NodeKind kind = f.kind;
+    std::vector<int32_t> kids = std::move(f.kids);
+    frames.pop_back();
+    returned = true;
+    if (kids.empty()) {
+      result = -1;
+    } else if (kids.size() == 1) {
+      result = kids[0];  // a one-child operator is its child
+    } else {
+      result = AddOperator(kind, std::move(kids));
+      if (options_.prune && kind == NodeKind::kIntersection && nodes_[result].bounds.Empty()) {
+        ++stats_.foldedEmpty;
+        result = -1;
+      }
     }
-    kids.push_back(c);
   }
-  if (kids.empty()) return -1;
-  if (kids.size() == 1) return kids[0];  // a one-child operator is its child
-  const int32_t id = AddOperator(n.kind, std::move(kids));
-  if (options_.prune && n.kind == NodeKind::kIntersection && nodes_[id].bounds.Empty()) {
-    ++stats_.foldedEmpty;
-    return -1;
-  }
-  return id;
+  return result;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -210,7 +266,89 @@ void CsgTree::Spans(const Ray& r, TRange range, SpanList& out, EvalScratch& s) c
   if (root_ < 0 || !r.IsValid() || std::isnan(range.min) || std::isnan(range.max) || range.Empty())
     return;
   s.invDir = r.d.cwiseInverse();
-  Eval(root_, r, range, out, s, 0);
+  EvalRoot(r, range, out, s);
+}
+
+void CsgTree::EvalRoot(const Ray& r, TRange range, SpanList& out, EvalScratch& s) const {
+  if (nodes_[root_].height > kMaxRecursiveHeight)
+    EvalTall(r, range, out, s);
+  else
+    Eval(root_, r, range, out, s, 0);
+}
+
+// Eval with an explicit stack of tasks for the nodes taller than kMaxRecursiveHeight; their
+// shorter subtrees go to Eval. The same spans as Eval: children in the same order over the same
+// windows (a union's over its range, an intersection's or a difference's later children over
+// what is left), without the BVHs of the tall nodes themselves.
+void CsgTree::EvalTall(const Ray& r, TRange range, SpanList& out, EvalScratch& s) const {
+  struct Task {
+    int32_t node;
+    TRange range;
+    SpanList* out;
+    SpanList* child = nullptr;  // children after the first, before they are merged into out
+    SpanList* tmp = nullptr;
+    uint32_t next = 0;  // the next child to evaluate
+  };
+  // Reused per thread: no allocation per ray after the first on a tall tree.
+  thread_local std::vector<Task> tasks;
+  tasks.clear();
+  // Starts a task: true when it is done at once (culled, or short enough for Eval).
+  auto begin = [&](Task& t) {
+    const OpNode& n = nodes_[t.node];
+    if (n.height <= kMaxRecursiveHeight) {
+      Eval(t.node, r, t.range, *t.out, s, 0);
+      return true;
+    }
+    ++s.counters.nodesVisited;
+    t.out->clear();
+    if (!n.bounds.IntersectP(r, s.invDir, t.range, nullptr, nullptr)) {
+      ++s.counters.boundsCulled;
+      return true;
+    }
+    t.child = &s.Push();
+    t.tmp = &s.Push();
+    return false;
+  };
+  // Merges the child just evaluated (the first one was evaluated into out itself).
+  auto merge = [&](Task& t) {
+    if (t.next <= 1) return;
+    const NodeKind kind = nodes_[t.node].kind;
+    if (kind == NodeKind::kUnion)
+      Union(*t.out, *t.child, *t.tmp);
+    else if (kind == NodeKind::kIntersection)
+      Intersection(*t.out, *t.child, *t.tmp);
+    else
+      Difference(*t.out, *t.child, *t.tmp);
+    ++s.counters.merges;
+    std::swap(*t.out, *t.tmp);
+  };
+  tasks.push_back(Task{root_, range, &out});
+  if (begin(tasks.back())) return;
+  while (!tasks.empty()) {
+    Task& t = tasks.back();
+    const OpNode& n = nodes_[t.node];
+    // An intersection or a difference with nothing left does not evaluate its other children.
+    const bool done =
+        t.next == n.children.size() || (t.next > 0 && n.kind != NodeKind::kUnion && t.out->empty());
+    if (done) {
+      // The scratch lists keep their capacity for the next ray, except large ones: a tall
+      // chain can need a long list at every level (nested shells: O(n^2) spans in all).
+      for (SpanList* l : {t.child, t.tmp})
+        if (l->capacity() > kKeptTallListCapacity) *l = SpanList();
+      s.Pop(2);
+      tasks.pop_back();
+      if (!tasks.empty()) merge(tasks.back());
+      continue;
+    }
+    const uint32_t i = t.next++;
+    Task c{n.children[i], t.range, i == 0 ? t.out : t.child};
+    if (i > 0 && n.kind != NodeKind::kUnion)
+      c.range = TRange{t.out->front().in.t, t.out->back().out.t};
+    if (begin(c))
+      merge(t);
+    else
+      tasks.push_back(c);  // t is not used after this
+  }
 }
 
 void CsgTree::EvalLeaf(uint32_t leaf, const Ray& r, TRange range, SpanList& out,
@@ -464,6 +602,18 @@ bool CsgTree::FirstHit(const Ray& r, TRange range, Boundary* hit, EvalScratch& s
   if (root_ < 0 || !r.IsValid() || std::isnan(range.min) || std::isnan(range.max) || range.Empty())
     return false;
   s.invDir = r.d.cwiseInverse();
+  if (nodes_[root_].height > kMaxRecursiveHeight) {
+    // A tall tree: read full spans (what FirstIn always equals), without recursion.
+    SpanList& l = s.Push();
+    EvalTall(r, range, l, s);
+    bool found = false;
+    if (!l.empty() && (l.front().in.IsSurface() || l.front().out.IsSurface())) {
+      *hit = l.front().in.IsSurface() ? l.front().in : l.front().out;
+      found = true;
+    }
+    s.Pop();
+    return found;
+  }
   Boundary b;
   if (!FirstIn(root_, r, range, &b, s, 0)) return false;
   if (b.IsSurface()) {
@@ -523,12 +673,12 @@ bool CsgTree::Occluded(const Ray& r, double tLight, uint32_t ownLeaf, EvalScratc
   if (!(h > 0) || !std::isfinite(h)) h = kInf;
   bool decided = false, blocked = false;
   if (h < kInf) {
-    Eval(root_, r, TRange{-h, tLight}, l, s, 0);
+    EvalRoot(r, TRange{-h, tLight}, l, s);
     blocked = BlockedBy(l, tLight, ownLeaf, h, &decided, blocker);
   }
   if (!decided) {
     if (h < kInf) ++s.counters.windowRetries;
-    Eval(root_, r, TRange{-kInf, tLight}, l, s, 0);
+    EvalRoot(r, TRange{-kInf, tLight}, l, s);
     blocked = BlockedBy(l, tLight, ownLeaf, kInf, &decided, blocker);
     if (!decided) {
       // No crossing of ownLeaf anywhere: every surface boundary in (0, tLight) blocks.
@@ -591,7 +741,64 @@ bool CsgTree::ContainsNode(int32_t node, const Vec3& p) const {
   return false;
 }
 
-bool CsgTree::Contains(const Vec3& p) const { return root_ >= 0 && ContainsNode(root_, p); }
+bool CsgTree::Contains(const Vec3& p) const {
+  if (root_ < 0) return false;
+  return nodes_[root_].height > kMaxRecursiveHeight ? ContainsTall(p) : ContainsNode(root_, p);
+}
+
+// ContainsNode with an explicit stack through the nodes taller than kMaxRecursiveHeight,
+// stopping at the first child that decides, as ContainsNode does.
+bool CsgTree::ContainsTall(const Vec3& p) const {
+  struct Task {
+    int32_t node;
+    uint32_t next = 0;
+  };
+  std::vector<Task> tasks{Task{root_}};
+  bool value = false;     // the result of the task finished last
+  bool returned = false;  // value is for child tasks.back().next - 1
+  while (!tasks.empty()) {
+    Task& t = tasks.back();
+    const OpNode& n = nodes_[t.node];
+    if (t.next == 0 && !n.bounds.Contains(p) && n.bounds.IsFinite()) {
+      value = false;
+      tasks.pop_back();
+      returned = true;
+      continue;
+    }
+    if (returned) {
+      returned = false;
+      const uint32_t i = t.next - 1;
+      // A child that decides: a union's inside child, an intersection's outside one, a
+      // difference's outside minuend or inside subtrahend.
+      bool decided = false;
+      if (n.kind == NodeKind::kUnion && value) decided = true;
+      if (n.kind == NodeKind::kIntersection && !value) decided = true;
+      if (n.kind == NodeKind::kDifference && (i == 0 ? !value : value)) {
+        decided = true;
+        value = false;
+      }
+      if (decided) {
+        tasks.pop_back();
+        returned = true;
+        continue;
+      }
+    }
+    if (t.next == n.children.size()) {
+      value = n.kind != NodeKind::kUnion;  // no child decided
+      tasks.pop_back();
+      returned = true;
+      continue;
+    }
+    const int32_t c = n.children[t.next++];
+    if (nodes_[c].height <= kMaxRecursiveHeight) {
+      value = ContainsNode(c, p);
+      returned = true;
+    } else {
+      tasks.push_back(Task{c});  // t is not used after this
+    }
+  }
+  return value;
+}
 
 Vec3 CsgTree::WorldNormal(const Ray& r, const Boundary& b) const {
   const CompiledLeaf& l = leaves_[b.leaf];

@@ -142,6 +142,7 @@ class CsgTree {
     std::vector<int32_t> children;  // node indices; for difference, [0] is the minuend
     Bounds3 bounds;
     std::unique_ptr<Bvh> bvh;  // over children (for difference: over the subtrahends)
+    uint32_t height = 1;       // levels in the subtree, this node included
   };
 
   struct Operand;
@@ -160,6 +161,11 @@ class CsgTree {
                         bool* decided, Boundary* blocker);
   void EvalLeaf(uint32_t leaf, const Ray& r, TRange range, SpanList& out, EvalScratch& s) const;
   bool ContainsNode(int32_t node, const Vec3& p) const;
+  // Eval and ContainsNode from the root without recursing through nodes taller than
+  // kMaxRecursiveHeight (tree.cpp): a right-nested chain 10^5 deep would overflow the stack.
+  void EvalRoot(const Ray& r, TRange range, SpanList& out, EvalScratch& s) const;
+  void EvalTall(const Ray& r, TRange range, SpanList& out, EvalScratch& s) const;
+  bool ContainsTall(const Vec3& p) const;
 
   std::vector<OpNode> nodes_;
   std::vector<CompiledLeaf> leaves_;

@@ -153,11 +153,10 @@ void AddTreeCases(std::vector<StabilityCase>& v) {
   Add(
       v, "deep_right_chain_difference_1e4", "max |dt| vs closed form (A-(B-(C-...)), 10^4 deep)",
       [] { return RightNestedChain(10000); },
-      "KNOWN FAILURE: does not flatten; CsgTree::Compile recurses once per level with ~1 KB "
-      "frames and overflows the 8 MB stack between 5,000 and 10,000 levels (Eval and Contains "
-      "survive 10^4 when the tree is compiled on a larger stack)",
+      "was a known failure: the chain does not flatten, and the recursive CsgTree::Compile "
+      "overflowed the 8 MB stack between 5,000 and 10,000 levels; compilation is iterative now, "
+      "and nodes taller than 512 levels are evaluated with an explicit stack",
       true);
-  v.back().knownFailure = true;
   Add(
       v, "wide_union_1e5_one_span", "max |dt| vs closed form [0.25, 100000.75]",
       [] {
