@@ -33,6 +33,8 @@ Cone::Cone(const Vec3& p0, const Vec3& p1, double r0, double r1)
   frame_ = LocalFrameFromAxis(axis_);
   slope_ = (r1 - r0) / height_;
   midLocal_ = Vec3(0, 0, 0.5 * height_);
+  hasApex_ = r0 == 0 || r1 == 0;
+  apex_ = r0 == 0 ? p0 : p1;
   bounds_ = Padded(Union(DiscBounds(p0, axis_, r0), DiscBounds(p1, axis_, r1)), 4);
 }
 
@@ -56,11 +58,27 @@ void Cone::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) con
   // The side: f(t) = x^2 + y^2 - (r0 + k z)^2 <= 0 on the nappe that holds the slab. Move the
   // origin to the point of the line closest to the axis midpoint first, so the coefficients stay
   // of the size of the cone however far the ray starts (robustness.md A.1, A.5 rule 5).
+  //
+  // A cone with an apex (a radius 0) is solved around the apex instead: the origin taken
+  // relative to it before the rotation, so the apex is exactly the local origin, and moved to the
+  // point of the line closest to it. A line through the apex has a double root there; around
+  // the apex its coefficients are as small as its distance from the apex and keep their relative
+  // precision, where around the midpoint c and (b/2)^2 - a c are O(1) with an O(eps) error and
+  // the roots split by sqrt(eps).
   const double dd = d.squaredNorm();
-  const double shift = -(o - midLocal_).dot(d) / dd;
-  const Vec3 s = o + shift * d;
   const double k = slope_;
-  const double rho = r0_ + k * s.z();  // the radius at the shifted origin's height
+  double shift, rho;
+  Vec3 s;
+  if (hasApex_) {
+    const Vec3 oa = frame_ * (ray.o - apex_);
+    shift = -oa.dot(d) / dd;
+    s = oa + shift * d;
+    rho = k * s.z();  // the radius is k times the height above (or below) the apex
+  } else {
+    shift = -(o - midLocal_).dot(d) / dd;
+    s = o + shift * d;
+    rho = r0_ + k * s.z();  // the radius at the shifted origin's height
+  }
   const double a = d.x() * d.x() + d.y() * d.y() - k * k * d.z() * d.z();
   const double bh = s.x() * d.x() + s.y() * d.y() - k * d.z() * rho;  // b / 2
   const double c = s.x() * s.x() + s.y() * s.y() - rho * rho;

@@ -41,6 +41,8 @@ class Cone : public Primitive {
   Vec3 axis_;      // unit, p0 -> p1
   Mat3 frame_;     // objectFromLocal^T: rows are the local axes
   Vec3 midLocal_;  // the local-frame centre of the axis, where far rays are moved to
+  bool hasApex_;   // a radius is 0: the side is solved around apex_ (p0 or p1), see Spans
+  Vec3 apex_;
   Bounds3 bounds_;
 };
 

@@ -158,13 +158,13 @@ void AddConeCases(std::vector<StabilityCase>& v) {
         return MismatchMeasurement(
             CompareWithReference(tree, *solid, rays, TRange{0, kInf}, 4, kRoundings, true));
       },
-      "KNOWN FAILURE (primitives/cone.cpp): a line through the apex outside the cone's angle has a "
-      "double root there; csgrt returns a spurious span ~3e-8 long (sqrt(eps)-sized), e.g. "
-      "Cone((0,0,-1),"
-      "(0,0,1),1,0), o=(-0.28126210200298479,1.4236576902270228,3.6256599953219992), "
-      "d=(0.093754034000994926,-0.47455256340900759,-0.87521999844066645) -> [3.0000000000000004, "
-      "3.0000000343549589], expected empty",
-      true);
+      "was a known failure: a line through the apex outside the cone's angle has a double root "
+      "there, and solved around the axis midpoint the roots split into a spurious span ~3e-8 "
+      "long, e.g. Cone((0,0,-1),(0,0,1),1,0), "
+      "o=(-0.28126210200298479,1.4236576902270228,3.6256599953219992), "
+      "d=(0.093754034000994926,-0.47455256340900759,-0.87521999844066645) -> "
+      "[3.0000000000000004, 3.0000000343549589]; primitives/cone.cpp now solves a cone with an "
+      "apex around the apex");
 }
 
 }  // namespace csgrt::stability
