@@ -107,11 +107,15 @@ int ExactEdgeSign(const Vec3& d, const Vec3& o, const Vec3& p, const Vec3& q) {
 // an edge or vertex where the surface is crossed counts once, one that merely grazes it there
 // gets 0 or 2 crossings (entering and leaving at the same t, which cancel), and the signs over
 // the whole line sum to zero. Spans follow from the running sum of the signs (see Spans).
-int EdgeSign(double value, double px, double py, double qx, double qy) {
-  if (value != 0) return Sign(value);
+[[gnu::noinline]] int EdgeSignOfZero(double px, double py, double qx, double qy) {
   if (const int s = ExactSignOfDifferenceOfProducts(qx, py, qy, px)) return s;
   if (const int s = Sign(qy - py)) return s;
   return Sign(px - qx);
+}
+
+// Small enough to inline into the per-triangle test; the rare zero goes out of line.
+inline int EdgeSign(double value, double px, double py, double qx, double qy) {
+  return value != 0 ? Sign(value) : EdgeSignOfZero(px, py, qx, qy);
 }
 
 struct RayFrame {
@@ -159,8 +163,9 @@ struct FrameTriangle {
   Projected p[3];
   double e[3];
   double det;
-  double t;      // Woop's t: the mean of the z's weighted by e
-  double error;  // its bound: the weights' errors times the spread of the z's
+  double t;             // Woop's t: the mean of the z's weighted by e
+  double error;         // its bound: the weights' errors times the spread of the z's
+  double edgeError[3];  // EdgeFunctionError of each edge
 };
 
 void Weigh(FrameTriangle& x) {
@@ -168,8 +173,9 @@ void Weigh(FrameTriangle& x) {
   x.t = (x.e[0] * x.p[0].z + x.e[1] * x.p[1].z + x.e[2] * x.p[2].z) / x.det;
   const double zLo = std::min({x.p[0].z, x.p[1].z, x.p[2].z});
   const double zHi = std::max({x.p[0].z, x.p[1].z, x.p[2].z});
-  double weightError = 0;
-  for (int k = 0; k < 3; ++k) weightError += EdgeFunctionError(x.p[(k + 1) % 3], x.p[(k + 2) % 3]);
+  for (int k = 0; k < 3; ++k)
+    x.edgeError[k] = EdgeFunctionError(x.p[(k + 1) % 3], x.p[(k + 2) % 3]);
+  const double weightError = x.edgeError[0] + x.edgeError[1] + x.edgeError[2];
   x.error = weightError / std::abs(x.det) * (zHi - zLo) + Gamma(4) * std::max(-zLo, zHi);
 }
 
@@ -196,11 +202,12 @@ bool AlongEdge(const Projected& p, const Projected& q, double* t, double* err) {
   return std::isfinite(*t);
 }
 
+// The mesh's arrays as raw pointers: the per-triangle test loads through them directly.
 struct MeshView {
-  const std::vector<Vec3>& vertices;
-  const std::vector<std::array<uint32_t, 3>>& triangles;
-  const std::vector<Vec3>& normals;
-  const std::vector<std::array<uint32_t, 3>>& neighbours;  // across edge k of each triangle
+  const Vec3* vertices;
+  const std::array<uint32_t, 3>* triangles;
+  const Vec3* normals;
+  const std::array<uint32_t, 3>* neighbours;  // across edge k of each triangle
 };
 
 // The crossing of the ray with a triangle, if any: t, +1 (entering) / -1, the face and err (see
@@ -221,6 +228,8 @@ struct MeshView {
 // Another form is used only when its bound is clearly (8x) below the weighted mean's, so
 // ordinary triangles keep Woop's t. The crossing rule (which triangles claim the ray, and the
 // sign) is unchanged by this: only t and the face reported move.
+bool FinishCrossing(const RayFrame& f, const MeshView& m, FrameTriangle& x, Mesh::Crossing* out);
+
 bool CrossTriangle(const RayFrame& f, const MeshView& m, uint32_t face, Mesh::Crossing* out) {
   const auto& tri = m.triangles[face];
   const Vec3 a = m.vertices[tri[0]] - f.o, b = m.vertices[tri[1]] - f.o,
@@ -250,6 +259,16 @@ bool CrossTriangle(const RayFrame& f, const MeshView& m, uint32_t face, Mesh::Cr
   x.p[1] = {bx, by, f.sz * b[f.kz], b.cwiseAbs().maxCoeff()};
   x.p[2] = {cx, cy, f.sz * c[f.kz], c.cwiseAbs().maxCoeff()};
   x.e[0] = u, x.e[1] = v, x.e[2] = w;
+  return FinishCrossing(f, m, x, out);
+}
+
+// The t of a crossing CrossTriangle found (out has its face and sign): kept out of line, so the
+// test every candidate triangle goes through stays small.
+[[gnu::noinline]] bool FinishCrossing(const RayFrame& f, const MeshView& m, FrameTriangle& x,
+                                      Mesh::Crossing* out) {
+  const uint32_t face = out->face;
+  const int su = out->sign;
+  const auto& tri = m.triangles[face];
   Weigh(x);
   out->t = x.t;
   if (!std::isfinite(x.t)) return false;
@@ -257,12 +276,16 @@ bool CrossTriangle(const RayFrame& f, const MeshView& m, uint32_t face, Mesh::Cr
   double best = x.error / 8;
   for (int k = 0; k < 3; ++k) {
     const Projected &r = x.p[k], &p = x.p[(k + 1) % 3], &q = x.p[(k + 2) % 3];
-    // No form over this edge can beat the rounding of its vertices' z (an ordinary triangle).
-    if (best <= Gamma(4) * std::max(std::abs(p.z), std::abs(q.z))) continue;
+    // No form over this edge can beat the rounding of its vertices' z (an ordinary triangle):
+    // the neighbour's bound has Gamma(4) of it, the forms over the edge twice Gamma(8).
+    const double zRounding = std::max(std::abs(p.z), std::abs(q.z));
+    if (best <= Gamma(4) * zRounding) continue;
+    const bool nearEdge = std::abs(x.e[k]) <= x.edgeError[k];
+    if (!nearEdge && best <= 2 * Gamma(8) * zRounding) continue;
     const Vec3 &vp = m.vertices[tri[(k + 1) % 3]], &vq = m.vertices[tri[(k + 2) % 3]];
     // Within rounding of the edge, and the exact ray passes it on the other side: the exact
     // crossing is not this triangle's.
-    if (std::abs(x.e[k]) <= EdgeFunctionError(p, q) && ExactEdgeSign(f.d, f.o, vp, vq) != su) {
+    if (nearEdge && ExactEdgeSign(f.d, f.o, vp, vq) != su) {
       // The neighbour: its vertex off the edge, the edge's other end, then this edge's start,
       // so its edge 0 is the shared one and its edges 1 and 2 must claim the origin with this
       // crossing's sign.
@@ -299,7 +322,7 @@ bool CrossTriangle(const RayFrame& f, const MeshView& m, uint32_t face, Mesh::Cr
     const double sR = ((r.x - p.x) * ex + (r.y - p.y) * ey) / (ex * ex + ey * ey);
     const double height = r.z - (p.z + sR * (q.z - p.z));
     const double te = tFoot + x.e[k] / x.det * height;
-    const double sliverErr = 2 * err + EdgeFunctionError(p, q) / std::abs(x.det) * std::abs(height);
+    const double sliverErr = 2 * err + x.edgeError[k] / std::abs(x.det) * std::abs(height);
     if (sliverErr < best && std::isfinite(te)) {
       best = sliverErr;
       *out = Mesh::Crossing{te, face, su, sliverErr};
@@ -546,8 +569,9 @@ void Collect(const MeshView& m, const Ray& r, TRange range, Buffer& buf, const a
 void Mesh::Crossings(const Ray& r, TRange range, std::vector<Crossing>& out) const {
   out.clear();
   if (!r.IsValid()) return;
-  Collect(MeshView{mesh_.vertices, mesh_.triangles, normals_, neighbours_}, r, range, out,
-          [&](auto&& sink) { Traverse(r, range, sink); });
+  Collect(
+      MeshView{mesh_.vertices.data(), mesh_.triangles.data(), normals_.data(), neighbours_.data()},
+      r, range, out, [&](auto&& sink) { Traverse(r, range, sink); });
   SortCrossings(out.data(), out.data() + out.size());
 }
 
@@ -572,8 +596,9 @@ void Mesh::Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) const
   if (!r.IsValid() || range.Empty()) return;
   CrossingBuffer buf(heapFallbacks_);
   const TRange line{-kInf, kInf};
-  Collect(MeshView{mesh_.vertices, mesh_.triangles, normals_, neighbours_}, r, line, buf,
-          [&](auto&& sink) { Traverse(r, line, sink); });
+  Collect(
+      MeshView{mesh_.vertices.data(), mesh_.triangles.data(), normals_.data(), neighbours_.data()},
+      r, line, buf, [&](auto&& sink) { Traverse(r, line, sink); });
   SortCrossings(buf.begin(), buf.end());
   const double dn = r.d.norm();
   const double base = Gamma(16) * (maxAbs_ + r.o.cwiseAbs().maxCoeff()) / dn;
@@ -632,8 +657,9 @@ bool Mesh::Contains(const Vec3& p) const {
   const Ray r{p, Vec3(0.5257311121191336, 0.6881909602355868, 0.4996491502962813)};
   const TRange ahead{0, kInf};
   CrossingBuffer buf(heapFallbacks_);
-  Collect(MeshView{mesh_.vertices, mesh_.triangles, normals_, neighbours_}, r, ahead, buf,
-          [&](auto&& sink) { Traverse(r, ahead, sink); });
+  Collect(
+      MeshView{mesh_.vertices.data(), mesh_.triangles.data(), normals_.data(), neighbours_.data()},
+      r, ahead, buf, [&](auto&& sink) { Traverse(r, ahead, sink); });
   int sum = 0;
   for (const Crossing& c : buf)
     if (c.t > 0) sum += c.sign;
