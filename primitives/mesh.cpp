@@ -48,8 +48,8 @@ void TwoProduct(double a, double b, double* p, double* e) {
 // Exact sign of d . ((q - o) x (p - o)), the sign the edge function of (p, q) has for the exact
 // ray and vertices (E d_kz^2 = d_kz d . (Q x P) in the permuted axes, whose orientation flips
 // exactly when d_kz < 0). Each difference is split exactly into two doubles, each of the 96
-// products of three into four, and their sum is grown into an expansion as above. For rare
-// use: a crossing within rounding of an edge.
+// products of three into four (exact unless they underflow), and their sum is grown into an
+// expansion as above. For rare use: a crossing within rounding of an edge.
 int ExactEdgeSign(const Vec3& d, const Vec3& o, const Vec3& p, const Vec3& q) {
   double P[3][2], Q[3][2];
   for (int i = 0; i < 3; ++i) {
