@@ -24,9 +24,10 @@ bool Bounds3::IntersectP(const Ray& r, TRange range, double* t0, double* t1) con
     double tFar = (hi[i] - r.o[i]) * inv;
     if (tNear > tFar) std::swap(tNear, tFar);
     // Conservative: widen both ends by their rounding (pbrt's 2 gamma(3)), relative to their
-    // magnitude so a negative t (hits behind an orthographic eye) widens too.
-    tNear -= 2 * Gamma(3) * std::abs(tNear);
-    tFar += 2 * Gamma(3) * std::abs(tFar);
+    // magnitude so a negative t (hits behind an orthographic eye) widens too; by a factor, so
+    // an infinite end (d_i == 0, origin outside the slab) stays infinite rather than NaN.
+    tNear *= tNear > 0 ? 1 - 2 * Gamma(3) : 1 + 2 * Gamma(3);
+    tFar *= tFar > 0 ? 1 + 2 * Gamma(3) : 1 - 2 * Gamma(3);
     a = tNear > a ? tNear : a;
     b = tFar < b ? tFar : b;
     if (a > b) return false;

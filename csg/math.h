@@ -97,8 +97,8 @@ struct Bounds3 {
       const bool swap = tLo > tHi;  // false when either is NaN, as std::swap above is skipped
       double tNear = swap ? tHi : tLo;
       double tFar = swap ? tLo : tHi;
-      tNear -= 2 * Gamma(3) * std::abs(tNear);
-      tFar += 2 * Gamma(3) * std::abs(tFar);
+      tNear *= tNear > 0 ? 1 - 2 * Gamma(3) : 1 + 2 * Gamma(3);
+      tFar *= tFar > 0 ? 1 + 2 * Gamma(3) : 1 - 2 * Gamma(3);
       a = tNear > a ? tNear : a;
       b = tFar < b ? tFar : b;
     }
