@@ -98,7 +98,7 @@ void ApplyToSettings(const RenderCommandOptions& o, const Scene& scene, RenderMo
 }
 
 void PrintStats(const Scene& scene, const CsgTree& tree, const RenderSettings& settings,
-                const RenderStats& rs, const double phase[4]) {
+                const RenderStats& rs, const double phase[5]) {
   const CompileStats& c = tree.Stats();
   const double total = phase[0] + phase[1] + phase[2] + phase[3];
   const uint64_t rays = rs.primaryRays + rs.shadowRays;
@@ -140,9 +140,9 @@ void PrintStats(const Scene& scene, const CsgTree& tree, const RenderSettings& s
     std::fprintf(stderr, "depth range  %.17g,%.17g\n", rs.depthNear, rs.depthFar);
   std::fprintf(stderr,
                "time         load %.3f s, compile %.3f s, render %.3f s (%.2f Mrays/s), write "
-               "%.3f s, total %.3f s\n",
+               "%.3f s (%.3f s of it waiting for the image module), total %.3f s\n",
                phase[0], phase[1], phase[2], phase[2] > 0 ? rays / phase[2] * 1e-6 : 0.0, phase[3],
-               total);
+               phase[4], total);
 }
 
 int Run(const RenderCommandOptions& o) {
@@ -224,6 +224,8 @@ int Run(const RenderCommandOptions& o) {
     std::fprintf(stderr, "csgrt render: interrupted; %s left as it was\n", o.output.c_str());
     return signals.ExitCode();
   }
+  GetImageModule();  // waits for the load PreloadImageModule started, if it is still running
+  const auto t3m = Clock::now();
   out.Write(img, mode == RenderMode::kColor && !scene.linearOutput ? PixelEncoding::kSrgb
                                                                    : PixelEncoding::kLinear);
   if (signals.Interrupted()) {
@@ -234,7 +236,8 @@ int Run(const RenderCommandOptions& o) {
   out.Commit();
   const auto t4 = Clock::now();
   if (o.stats) {
-    const double phase[4] = {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3), Seconds(t3, t4)};
+    const double phase[5] = {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3), Seconds(t3, t4),
+                             Seconds(t3, t3m)};
     PrintStats(scene, tree, settings, rs, phase);
   }
   return 0;

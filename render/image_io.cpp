@@ -34,24 +34,37 @@ double SrgbDecode(double e) {
 }
 
 // Linear value -> byte. sRGB goes through the 255 linear values where the rounded byte steps
-// (the inverse curve at (k + 0.5) / 255), found by binary search: the same bytes as rounding
-// encode(v) * 255, without a pow per channel.
+// (the inverse curve at (k + 0.5) / 255): the byte is the number of steps at or below v, the same
+// bytes as rounding encode(v) * 255, without a pow per channel. A table over [0, 1) in
+// kBuckets equal buckets gives the count at each bucket's start; at most a few steps lie inside
+// a bucket, so a short forward scan finishes it.
 class ByteEncoder {
  public:
   explicit ByteEncoder(PixelEncoding enc) : srgb_(enc == PixelEncoding::kSrgb) {
-    if (srgb_)
-      for (int k = 0; k < 255; ++k) steps_[k] = SrgbDecode((k + 0.5) / 255);
+    if (!srgb_) return;
+    for (int k = 0; k < 255; ++k) steps_[k] = SrgbDecode((k + 0.5) / 255);
+    steps_[255] = 2;  // a sentinel above every v < 1 the scan can meet
+    int k = 0;
+    for (int b = 0; b < kBuckets; ++b) {
+      const double start = static_cast<double>(b) / kBuckets;
+      while (steps_[k] <= start) ++k;
+      bucketStart_[b] = static_cast<uint8_t>(k);
+    }
   }
   uint8_t operator()(double v) const {
     if (!(v > 0)) return 0;  // also NaN
     if (v >= 1) return 255;
     if (!srgb_) return static_cast<uint8_t>(std::lround(v * 255));
-    return static_cast<uint8_t>(std::upper_bound(steps_, steps_ + 255, v) - steps_);
+    int k = bucketStart_[static_cast<int>(v * kBuckets)];
+    while (steps_[k] <= v) ++k;
+    return static_cast<uint8_t>(k);
   }
 
  private:
+  static constexpr int kBuckets = 4096;
   bool srgb_;
-  double steps_[255] = {};
+  double steps_[256] = {};
+  uint8_t bucketStart_[kBuckets] = {};
 };
 
 }  // namespace

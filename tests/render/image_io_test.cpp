@@ -3,10 +3,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <vector>
 
 #include "render/image_io.h"
 
@@ -99,6 +101,40 @@ TEST(ImageIo, SrgbEncodingOfColour) {
   // sRGB(0.5) = 0.7354, sRGB(0.002) = 12.92 * 0.002 (the linear toe).
   EXPECT_NEAR(back.At(0, 0)[0], 0.7354, 0.5 / 255);
   EXPECT_NEAR(back.At(1, 0)[0], 12.92 * 0.002, 0.5 / 255);
+}
+
+// Every byte the encoder writes is the rounded sRGB curve: 2^16 evenly spaced values and the
+// float values on both sides of each step between two bytes, where a table lookup could slip.
+TEST(ImageIo, SrgbBytesAreTheRoundedCurveAtEveryStep) {
+  const auto encode = [](double v) {
+    return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+  };
+  const auto decode = [](double e) {
+    return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
+  };
+  std::vector<float> values;
+  for (int i = 0; i <= 65536; ++i) values.push_back(static_cast<float>(i / 65536.0));
+  for (int k = 0; k < 255; ++k) {
+    const float step = static_cast<float>(decode((k + 0.5) / 255));
+    values.push_back(std::nextafter(step, 0.0f));
+    values.push_back(step);
+    values.push_back(std::nextafter(step, 1.0f));
+  }
+  Image img(static_cast<int>(values.size()), 1, 1);
+  img.pixels = values;
+  const fs::path d = TestDir("srgb_steps");
+  WriteImage((d / "s.png").string(), img, PixelEncoding::kSrgb);
+  const Image back = ReadImage((d / "s.png").string());
+  ASSERT_EQ(back.pixels.size(), values.size());
+  int wrong = 0;
+  for (size_t i = 0; i < values.size(); ++i) {
+    const long expected = std::lround(std::clamp(encode(values[i]), 0.0, 1.0) * 255);
+    const long got = std::lround(back.pixels[i] * 255);
+    // A value within rounding of a step may go either way; everywhere else the byte is exact.
+    const double e = encode(values[i]) * 255;
+    if (got != expected && std::abs(e - std::floor(e) - 0.5) > 1e-9) ++wrong;
+  }
+  EXPECT_EQ(wrong, 0);
 }
 
 TEST(ImageIo, JpegIsClose) {
