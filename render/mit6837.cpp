@@ -407,12 +407,24 @@ class Parser {
     return u;
   }
 
+  // The recursion runs ParseGroup / ParseTransform -> ParseObject -> ...; the leaves and the
+  // xforms are parsed out of line so their big frames (about 6 and 11 KB under ASan) stay off
+  // the recursion's stack, and maxDepth levels fit in the default 8 MB stack in every build.
   NodePtr ParseObject(size_t depth) {
     const Token t = Peek();
     CheckDepth(depth, t);
     if (t.text == "Group") return ParseGroup(depth);
     Next();
     Count(t);
+    if (t.text != "Transform") return ParseLeafObject(t);
+    try {
+      return ParseTransform(t, depth);
+    } catch (const std::invalid_argument& e) {
+      Fail(t, t.text + ": " + e.what());
+    }
+  }
+
+  [[gnu::noinline]] NodePtr ParseLeafObject(const Token& t) {
     try {
       if (t.text == "Sphere") {
         Expect("{", "after Sphere");
@@ -444,7 +456,6 @@ class Parser {
         return Leaf(std::make_shared<Triangle>(v[0], v[1], v[2]), t);
       }
       if (t.text == "TriangleMesh") return ParseTriangleMesh(t);
-      if (t.text == "Transform") return ParseTransform(t, depth);
     } catch (const std::invalid_argument& e) {
       Fail(t, t.text + ": " + e.what());
     }
@@ -491,7 +502,7 @@ class Parser {
 
   // The xforms of a Transform block up to its object (or, inside a procedural material, up to
   // its closing brace). Consumes the opening '{'.
-  Mat4 ParseXforms(size_t depth) {
+  [[gnu::noinline]] Mat4 ParseXforms(size_t depth) {
     Expect("{", "after Transform");
     Mat4 m = Mat4::Identity();
     for (;;) {
@@ -546,7 +557,7 @@ class Parser {
     return m;
   }
 
-  NodePtr ParseTransform(const Token& t, size_t depth) {
+  [[gnu::noinline]] NodePtr ParseTransform(const Token& t, size_t depth) {
     const Mat4 m = ParseXforms(depth);
     if (Peek().text == "}") {
       // A procedural material's Transform has no object; objects' Transforms need one.
