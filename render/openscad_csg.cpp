@@ -18,6 +18,7 @@
 #include "primitives/sphere.h"
 #include "render/openscad_camera.h"
 #include "render/openscad_facets.h"
+#include "render/scene_load.h"
 
 namespace csgrt {
 
@@ -1008,24 +1009,6 @@ class Builder {
   size_t nodes_ = 0;
 };
 
-std::string ReadFileText(const std::string& path, uint64_t maxBytes) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw InputError(path, 0, 0, std::string("cannot open: ") + std::strerror(errno));
-  std::string text;
-  char buf[1 << 16];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
-    if (text.size() + n > maxBytes) {
-      std::fclose(f);
-      throw InputError(path, 0, 0,
-                       "file is larger than the limit of " + std::to_string(maxBytes) + " bytes");
-    }
-    text.append(buf, n);
-  }
-  std::fclose(f);
-  return text;
-}
-
 }  // namespace
 
 Scene ReadOpenScadCsg(const std::string& text, const std::string& path, OpenScadFacets facets,
@@ -1050,7 +1033,7 @@ Scene ReadOpenScadCsg(const std::string& text, const std::string& path, OpenScad
 
 Scene LoadOpenScadCsgFile(const std::string& path, OpenScadFacets facets,
                           const SceneLimits& limits) {
-  return ReadOpenScadCsg(ReadFileText(path, limits.maxFileBytes), path, facets, limits);
+  return ReadOpenScadCsg(ReadSceneFile(path, limits.maxFileBytes), path, facets, limits);
 }
 
 }  // namespace csgrt

@@ -17,30 +17,6 @@ namespace csgrt {
 
 namespace {
 
-std::string ReadWholeFile(const std::string& path, uint64_t maxBytes) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path, 0, 0, "is a folder, not a scene file");
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw InputError(path, 0, 0, std::string("cannot open: ") + std::strerror(errno));
-  std::string text;
-  char buf[1 << 16];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
-    if (text.size() + n > maxBytes) {
-      std::fclose(f);
-      throw InputError(path, 0, 0,
-                       "file is larger than the limit of " + std::to_string(maxBytes) +
-                           " bytes (LoadOptions::limits.maxFileBytes)");
-    }
-    text.append(buf, n);
-  }
-  const bool failed = std::ferror(f);
-  std::fclose(f);
-  if (failed) throw InputError(path, 0, 0, "read error");
-  return text;
-}
-
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -82,8 +58,32 @@ std::string DetectFormat(const std::string& path, const std::string& text) {
 
 std::string SupportedSceneFormats() { return "auto, json, csg, scad, mit6837"; }
 
+std::string ReadSceneFile(const std::string& path, uint64_t maxBytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, 0, 0, "is a folder, not a scene file");
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path, 0, 0, std::string("cannot open: ") + std::strerror(errno));
+  std::string text;
+  char buf[1 << 16];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+    if (text.size() + n > maxBytes) {
+      std::fclose(f);
+      throw InputError(
+          path, 0, 0,
+          "file is larger than the limit of " + std::to_string(maxBytes) + " bytes (maxFileBytes)");
+    }
+    text.append(buf, n);
+  }
+  const bool failed = std::ferror(f);
+  std::fclose(f);
+  if (failed) throw InputError(path, 0, 0, "read error");
+  return text;
+}
+
 Scene LoadScene(const std::string& path, const LoadOptions& options) {
-  const std::string text = ReadWholeFile(path, options.limits.maxFileBytes);
+  const std::string text = ReadSceneFile(path, options.limits.maxFileBytes);
   std::string format = options.format.empty() ? "auto" : options.format;
   if (format == "auto") {
     format = DetectFormat(path, text);

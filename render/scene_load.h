@@ -44,6 +44,10 @@ struct LoadOptions {
 // against the scene file's folder.
 Scene LoadScene(const std::string& path, const LoadOptions& options = {});
 
+// The whole of a scene file as text: refuses a folder, a file it cannot open or read, and one
+// over maxBytes (the maxFileBytes limit), each with an InputError naming the file.
+std::string ReadSceneFile(const std::string& path, uint64_t maxBytes);
+
 // The reader names LoadScene accepts in LoadOptions::format, for help texts: "auto, json".
 std::string SupportedSceneFormats();
 
