@@ -19,19 +19,14 @@
 #include "primitives/sphere.h"
 #include "primitives/torus.h"
 #include "primitives/triangle.h"
+#include "tests/reference/check_fixtures.h"
 
 namespace csgrt::reference {
 namespace {
 
-NodePtr Box(Vec3 lo, Vec3 hi) { return MakePrimitive(std::make_shared<csgrt::Box>(lo, hi)); }
-NodePtr Ball(Vec3 c, double r) { return MakePrimitive(std::make_shared<Sphere>(c, r)); }
-
-std::string Describe(const CheckReport& r) {
-  std::ostringstream s;
-  PrintTable(r, s);
-  WriteRays(r, s);
-  return s.str();
-}
+using fixtures::Ball;
+using fixtures::Box;
+using fixtures::Describe;
 
 void ExpectPolyhedralAgrees(const Node& root, std::vector<int> levels, size_t rays = 200) {
   CheckOptions o;
