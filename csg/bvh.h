@@ -14,8 +14,10 @@ class Bvh {
   // Items with non-finite boxes (unbounded solids) are never culled: every query reports them.
   explicit Bvh(const std::vector<Bounds3>& items, int maxLeafSize = 2);
 
-  // Appends to out the indices of the items whose boxes the ray touches within range, and
-  // returns how many boxes were tested. No allocation once out has capacity.
+  // Appends to out the indices of the items whose boxes the ray touches within range (and of
+  // their leaf-mates: a leaf's items share its box test), each once and in ascending order,
+  // and returns how many. No
+  // allocation once out has capacity.
   size_t Query(const Ray& r, TRange range, std::vector<uint32_t>& out) const;
   // Visits the items whose boxes the ray touches within range, nearest box entry first where the
   // tree can tell. visit(index, tEnterBox) returns false to stop early. The range can be
@@ -24,6 +26,8 @@ class Bvh {
   void Traverse(const Ray& r, TRange* range, Visit&& visit) const;
 
   size_t NodeCount() const { return nodes_.size(); }
+  // Levels from the root to the deepest leaf (at most 64 + log2 of the item count).
+  size_t Depth() const { return depth_; }
   const Bounds3& RootBounds() const { return root_; }
 
  private:
@@ -34,12 +38,17 @@ class Bvh {
     uint8_t axis = 0;
   };
   uint32_t Build(std::vector<uint32_t>& idx, std::vector<Vec3>& centroids,
-                 const std::vector<Bounds3>& items, uint32_t begin, uint32_t end, int maxLeaf);
+                 const std::vector<Bounds3>& items, uint32_t begin, uint32_t end, int maxLeaf,
+                 uint32_t depth);
+  static uint32_t SahSplit(std::vector<uint32_t>& idx, const std::vector<Vec3>& centroids,
+                           const std::vector<Bounds3>& items, uint32_t begin, uint32_t end,
+                           const Bounds3& centroidBounds);
 
   std::vector<Node> nodes_;
   std::vector<uint32_t> order_;
   std::vector<uint32_t> unbounded_;
   Bounds3 root_;
+  size_t depth_ = 0;
 };
 
 template <class Visit>

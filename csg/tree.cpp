@@ -516,25 +516,35 @@ bool CsgTree::FirstIn(int32_t node, const Ray& r, TRange range, Boundary* b, Eva
         return false;
       }
       // The union's first in is its children's earliest first in; on a tie the child that comes
-      // first in Eval's order wins (Union and UnionAll prefer the earlier list), which is the
-      // order visited here, so a later child only counts when strictly earlier. Each child is
-      // evaluated only up to the best hit so far.
+      // first in Eval's order, the children's order, wins (Union and UnionAll prefer the
+      // earlier list). Each child is evaluated only up to the best hit so far: in index order,
+      // strictly before it; in a BVH's near-first order, up to it included (the next double up),
+      // for an earlier child that ties.
       bool found = false;
+      uint32_t best = 0;
       TRange window = range;
-      auto visit = [&](uint32_t i, double) {
-        Boundary cb;
-        if (FirstIn(n.children[i], r, window, &cb, s, depth + 1) && (!found || cb.t < b->t)) {
-          *b = cb;
-          found = true;
-          window.max = cb.t;
-        }
-        return !(found && window.max <= range.min);  // nothing can come before the start
-      };
       if (n.bvh) {
-        n.bvh->Traverse(r, &window, visit);
+        n.bvh->Traverse(r, &window, [&](uint32_t i, double) {
+          Boundary cb;
+          if (FirstIn(n.children[i], r, window, &cb, s, depth + 1) &&
+              (!found || cb.t < b->t || (cb.t == b->t && i < best))) {
+            *b = cb;
+            best = i;
+            found = true;
+            window.max = std::nextafter(cb.t, kInf);
+          }
+          return true;
+        });
       } else {
-        for (uint32_t i = 0; i < n.children.size(); ++i)
-          if (!visit(i, 0)) break;
+        for (uint32_t i = 0; i < n.children.size(); ++i) {
+          Boundary cb;
+          if (FirstIn(n.children[i], r, window, &cb, s, depth + 1) && (!found || cb.t < b->t)) {
+            *b = cb;
+            found = true;
+            window.max = cb.t;
+            if (window.max <= range.min) break;  // nothing can come before the start
+          }
+        }
       }
       return found;
     }
@@ -564,6 +574,7 @@ bool CsgTree::FirstIn(int32_t node, const Ray& r, TRange range, Boundary* b, Eva
         // follow each other (each starts where the last, empty, one ended), so a ray that
         // finds nothing costs about one full evaluation.
         double step = n.bvh ? (hi - lo) * kFirstWindowFraction : kInf;
+        if (!(step > 0)) step = kInf;  // an extent of a few subnormals: one window
         double start = range.min, end = lo;
         while (true) {
           end += step;
