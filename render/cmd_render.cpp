@@ -1,4 +1,5 @@
 // csgrt render SCENE -o OUT: load, compile, render, write (temporary file, then rename).
+#include <sys/resource.h>
 #include <unistd.h>
 #include <chrono>
 #include <csignal>
@@ -10,6 +11,7 @@
 #include "render/cli.h"
 #include "render/image_io.h"
 #include "render/image_module.h"
+#include "render/image_writer_process.h"
 #include "render/openscad_camera.h"
 #include "render/progress.h"
 #include "render/renderer.h"
@@ -98,7 +100,7 @@ void ApplyToSettings(const RenderCommandOptions& o, const Scene& scene, RenderMo
 }
 
 void PrintStats(const Scene& scene, const CsgTree& tree, const RenderSettings& settings,
-                const RenderStats& rs, const double phase[5]) {
+                const RenderStats& rs, const double phase[5], long writerPeakKb) {
   const CompileStats& c = tree.Stats();
   const double total = phase[0] + phase[1] + phase[2] + phase[3];
   const uint64_t rays = rs.primaryRays + rs.shadowRays;
@@ -143,6 +145,16 @@ void PrintStats(const Scene& scene, const CsgTree& tree, const RenderSettings& s
                "%.3f s (%.3f s of it waiting for the image module), total %.3f s\n",
                phase[0], phase[1], phase[2], phase[2] > 0 ? rays / phase[2] * 1e-6 : 0.0, phase[3],
                phase[4], total);
+  rusage self{};
+  ::getrusage(RUSAGE_SELF, &self);
+  if (writerPeakKb > 0)
+    std::fprintf(stderr,
+                 "memory       peak %.1f MB here + %.1f MB in the image writer process (they run "
+                 "at the same time): %.1f MB\n",
+                 self.ru_maxrss / 1024.0, writerPeakKb / 1024.0,
+                 (self.ru_maxrss + writerPeakKb) / 1024.0);
+  else
+    std::fprintf(stderr, "memory       peak %.1f MB\n", self.ru_maxrss / 1024.0);
 }
 
 int Run(const RenderCommandOptions& o) {
@@ -187,8 +199,11 @@ int Run(const RenderCommandOptions& o) {
   view.autocenter = o.autocenter;
 
   // The image module (OpenImageIO and its ~260 libraries) loads while the scene is read and
-  // rendered; the write waits for it only if it is not ready by then.
-  PreloadImageModule();
+  // rendered, in a writer process forked now, while this one has a single thread
+  // (render/image_writer_process.h says why not a thread); the write waits for it only if it is
+  // not ready by then. Without a writer, a thread here loads it.
+  ImageWriterProcess writer;
+  if (!writer.Start()) PreloadImageModule();
 
   const auto t0 = Clock::now();
   LoadOptions readerOptions = loadOptions;
@@ -211,6 +226,9 @@ int Run(const RenderCommandOptions& o) {
   std::atomic<uint64_t> tilesDone{0};
   settings.cancel = &g_cancel;
   settings.tilesDone = &tilesDone;
+  // The module's loading is the longest task of a small render: give it a core of its own.
+  if (writer.Running())
+    settings.holdExtraThreads = [&writer](int ms) { return writer.StillLoading(ms); };
   const Renderer renderer(scene, tree, settings);
   RenderStats rs;
   Image img;
@@ -224,11 +242,19 @@ int Run(const RenderCommandOptions& o) {
     std::fprintf(stderr, "csgrt render: interrupted; %s left as it was\n", o.output.c_str());
     return signals.ExitCode();
   }
-  GetImageModule();  // waits for the load PreloadImageModule started, if it is still running
-  const auto t3m = Clock::now();
-  out.Write(img, mode == RenderMode::kColor && !scene.linearOutput ? PixelEncoding::kSrgb
-                                                                   : PixelEncoding::kLinear);
-  if (signals.Interrupted()) {
+  const bool viaWriter = writer.Running();
+  double waitedForModule = 0;
+  if (!viaWriter) {
+    GetImageModule();  // waits for the load PreloadImageModule started, if it is still running
+    waitedForModule = Seconds(t3, Clock::now());
+  }
+  const bool written =
+      out.Write(img,
+                mode == RenderMode::kColor && !scene.linearOutput ? PixelEncoding::kSrgb
+                                                                  : PixelEncoding::kLinear,
+                &writer, &g_cancel);
+  if (viaWriter) waitedForModule = writer.SecondsWaitedForModule();
+  if (!written || signals.Interrupted()) {
     out.Discard();
     std::fprintf(stderr, "csgrt render: interrupted; %s left as it was\n", o.output.c_str());
     return signals.ExitCode();
@@ -237,8 +263,8 @@ int Run(const RenderCommandOptions& o) {
   const auto t4 = Clock::now();
   if (o.stats) {
     const double phase[5] = {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3), Seconds(t3, t4),
-                             Seconds(t3, t3m)};
-    PrintStats(scene, tree, settings, rs, phase);
+                             waitedForModule};
+    PrintStats(scene, tree, settings, rs, phase, writer.WriterPeakKb());
   }
   return 0;
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "render/image_module.h"
+#include "render/image_writer_process.h"
 
 namespace csgrt {
 
@@ -100,13 +101,21 @@ const char* OiioFormatName(ImageFormat f) {
   return "";
 }
 
-void WriteAs(const std::string& path, ImageFormat format, const Image& img, PixelEncoding enc) {
+// An image as the module takes it: the request and the pixels it points to.
+struct EncodedImage {
+  CsgrtImageWriteRequest rq{};
+  std::vector<uint8_t> bytes;  // 8-bit formats; float formats point at the image itself
+  size_t pixelBytes = 0;
+};
+
+void Encode(const std::string& path, ImageFormat format, const Image& img, PixelEncoding enc,
+            EncodedImage* e) {
   int channels = img.channels;
   // JPEG and TGA have no one-channel float: widen grey to RGB for JPEG readers that expect it.
   const bool widen = channels == 1 && format == ImageFormat::kJpeg;
   if (widen) channels = 3;
   const bool isFloat = IsFloatFormat(format);
-  CsgrtImageWriteRequest rq{};
+  CsgrtImageWriteRequest& rq = e->rq;
   rq.path = path.c_str();
   rq.format = OiioFormatName(format);
   rq.width = img.width;
@@ -119,21 +128,30 @@ void WriteAs(const std::string& path, ImageFormat format, const Image& img, Pixe
   // zlib's fastest level: several times faster than the default 6 on a 1920x1080 render, for
   // files a little larger (renders are mostly flat colour, which compresses well anyway).
   rq.pngCompressionLevel = 1;
-  std::vector<uint8_t> bytes;
   if (isFloat) {
     rq.pixels = img.pixels.data();
+    e->pixelBytes = img.pixels.size() * sizeof(float);
   } else {
     const size_t n = static_cast<size_t>(img.width) * img.height;
-    bytes.resize(n * channels);
+    e->bytes.resize(n * channels);
     const ByteEncoder ToByte(enc);
     for (size_t i = 0; i < n; ++i)
       for (int c = 0; c < channels; ++c)
-        bytes[i * channels + c] = ToByte(img.pixels[i * img.channels + (widen ? 0 : c)]);
-    rq.pixels = bytes.data();
+        e->bytes[i * channels + c] = ToByte(img.pixels[i * img.channels + (widen ? 0 : c)]);
+    rq.pixels = e->bytes.data();
+    e->pixelBytes = e->bytes.size();
   }
+}
+
+bool WriteAs(const std::string& path, ImageFormat format, const Image& img, PixelEncoding enc,
+             ImageWriterProcess* writer, const std::atomic<bool>* cancel) {
+  EncodedImage e;
+  Encode(path, format, img, enc, &e);
+  if (writer && writer->Running()) return writer->Write(e.rq, e.pixelBytes, cancel);
   char error[1024];
-  if (!GetImageModule().write(&rq, error, sizeof error))
+  if (!GetImageModule().write(&e.rq, error, sizeof error))
     throw std::runtime_error(path + ": " + error);
+  return true;
 }
 
 }  // namespace
@@ -142,7 +160,7 @@ void WriteImage(const std::string& path, const Image& img, PixelEncoding enc) {
   ImageFormat f;
   if (!ImageFormatFromPath(path, &f))
     throw std::runtime_error(path + ": unknown image type (use .png, .exr, .tga, .jpg)");
-  WriteAs(path, f, img, enc);
+  WriteAs(path, f, img, enc, nullptr, nullptr);
 }
 
 Image ReadImage(const std::string& path) {
@@ -185,7 +203,10 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
 
 OutputFile::~OutputFile() { Discard(); }
 
-void OutputFile::Write(const Image& img, PixelEncoding enc) { WriteAs(temp_, format_, img, enc); }
+bool OutputFile::Write(const Image& img, PixelEncoding enc, ImageWriterProcess* writer,
+                       const std::atomic<bool>* cancel) {
+  return WriteAs(temp_, format_, img, enc, writer, cancel);
+}
 
 void OutputFile::Commit() {
   std::error_code ec;

@@ -3,11 +3,14 @@
 // a failed or interrupted render never leaves a half file or destroys an existing one.
 #pragma once
 
+#include <atomic>
 #include <string>
 
 #include "render/renderer.h"
 
 namespace csgrt {
+
+class ImageWriterProcess;
 
 enum class ImageFormat { kPng, kExr, kTga, kJpeg };
 
@@ -42,8 +45,10 @@ class OutputFile {
   const std::string& path() const { return path_; }
   const std::string& tempPath() const { return temp_; }
 
-  // Writes the image into the temporary file (throws on failure, the output untouched).
-  void Write(const Image& img, PixelEncoding enc);
+  // Writes the image into the temporary file (throws on failure, the output untouched):
+  // through writer when it runs (false when *cancel stopped it), else in this process.
+  bool Write(const Image& img, PixelEncoding enc, ImageWriterProcess* writer = nullptr,
+             const std::atomic<bool>* cancel = nullptr);
   // Renames the temporary file over the output.
   void Commit();
   // Removes the temporary file now.

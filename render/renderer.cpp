@@ -196,7 +196,7 @@ Image Renderer::Render(RenderStats* stats) const {
       shadedTile(tiles[i], s);
     if (settings_.tilesDone) settings_.tilesDone->fetch_add(1, std::memory_order_relaxed);
   };
-  ForEachTile(tiles.size(), threads, tile);
+  ForEachTile(tiles.size(), threads, tile, settings_.holdExtraThreads);
 
   if (stats) {
     *stats = RenderStats{};

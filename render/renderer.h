@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,10 @@ struct RenderSettings {
   // Optional: set to stop (checked per tile); counts finished tiles (for a progress bar).
   const std::atomic<bool>* cancel = nullptr;
   std::atomic<uint64_t>* tilesDone = nullptr;
+  // Optional: while holdExtraThreads(waitMs) returns true, one thread renders and the others
+  // wait (another process needs a core for work the run waits for: the image writer loading
+  // OpenImageIO). It may block for up to waitMs.
+  std::function<bool(int)> holdExtraThreads;
 };
 
 struct RenderStats {

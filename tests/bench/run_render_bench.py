@@ -9,7 +9,8 @@ Each scene (tests/bench/scenes/NAME.json and NAME.pov, written by gen_scenes.py)
 `povray +WT<T> -A +Q9`, alternating the two renderers run by run so both see the same machine
 load. Times are whole runs (start-up, parsing, rendering, writing the PNG: what a user waits
 for), measured around the process; peak memory is the maximum resident set size reported by
-/usr/bin/time -v. The table shows medians over the runs; csgrt's Mrays/s is its render phase's
+/usr/bin/time -v (for csgrt, the sum of its renderer's and its image writer's peaks, from
+--stats: the two processes run at the same time). The table shows medians over the runs; csgrt's Mrays/s is its render phase's
 (primary + shadow rays) as printed by --stats.
 """
 import argparse
@@ -128,7 +129,10 @@ def main():
         for run in range(args.runs):
             wall, rss, err = timed(c_cmd)
             c_times.append(wall)
-            c_rss.append(rss)
+            # csgrt writes the image from a second process that runs beside the renderer;
+            # /usr/bin/time reports the larger of the two, --stats their sum.
+            both = re.search(r"memory\s+peak .*: ([0-9.]+) MB", err)
+            c_rss.append(float(both.group(1)) if both else rss)
             m = re.search(r"rays\s+(\d+) primary, (\d+) shadow", err)
             r = re.search(r"render ([0-9.]+) s", err)
             if m and r and float(r.group(1)) > 0:
@@ -196,7 +200,9 @@ def main():
             f.write(table + "\n\n")
             f.write("Times are whole runs (start-up, parsing, rendering, writing the PNG), as a "
                     "user waits for them. Mrays/s is csgrt's render phase (primary + shadow "
-                    "rays); peak memory is the maximum resident set size (/usr/bin/time -v).\n\n")
+                    "rays); peak memory is the maximum resident set size (/usr/bin/time -v; for csgrt the "
+                    "sum of its two processes' peaks, renderer and image writer, from --stats)."
+                    "\n\n")
             f.write("Targets:\n\n" + "\n".join(check_lines) + "\n\n")
             f.write("Spread (min .. max seconds):\n\n| scene | csgrt | POV-Ray |\n|---|---|---|\n"
                     + spread + "\n\n")

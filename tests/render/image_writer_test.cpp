@@ -1,0 +1,159 @@
+// The image writer process: it writes what it is sent, reports a missing module and its own
+// death as errors, stops at once when cancelled, and is always reaped.
+#include "render/image_writer_process.h"
+
+#include <dlfcn.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "render/image_io.h"
+#include "render/image_module.h"
+
+namespace csgrt {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TestDir(const std::string& name) {
+  const fs::path d = fs::path(CSGRT_BINARY_DIR) / "test-out" / "image_writer" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+Image Gradient(int w, int h) {
+  Image img(w, h, 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int k = 0; k < 3; ++k)
+        img.At(x, y)[k] = static_cast<float>((x + 3 * y + 7 * k) % 256) / 255;
+  return img;
+}
+
+bool Reaped(pid_t pid) { return ::waitpid(pid, nullptr, WNOHANG) < 0 && errno == ECHILD; }
+
+TEST(ImageWriterProcess, WritesWhatItIsSent) {
+  const fs::path d = TestDir("writes");
+  const Image img = Gradient(40, 30);
+  ImageWriterProcess writer;
+  ASSERT_TRUE(writer.Start());
+  const pid_t pid = writer.Pid();
+  while (writer.StillLoading(10)) {
+  }
+  std::atomic<bool> cancel{false};
+  {
+    OutputFile out((d / "a.png").string());
+    ASSERT_TRUE(out.Write(img, PixelEncoding::kLinear, &writer, &cancel));
+    out.Commit();
+  }
+  EXPECT_FALSE(writer.Running());
+  EXPECT_TRUE(Reaped(pid));
+  EXPECT_GT(writer.WriterPeakKb(), 0);
+  EXPECT_EQ(writer.SecondsWaitedForModule() >= 0, true);
+  const Image back = ReadImage((d / "a.png").string());  // in this process
+  ASSERT_EQ(back.width, 40);
+  ASSERT_EQ(back.height, 30);
+  ASSERT_EQ(back.channels, 3);
+  for (size_t i = 0; i < img.pixels.size(); ++i)
+    ASSERT_NEAR(back.pixels[i], img.pixels[i], 0.5 / 255 + 1e-6) << "channel value " << i;
+}
+
+TEST(ImageWriterProcess, FloatImagesGoThroughToo) {
+  const fs::path d = TestDir("float");
+  Image z(7, 5, 1);
+  for (size_t i = 0; i < z.pixels.size(); ++i) z.pixels[i] = 0.125f * static_cast<float>(i);
+  z.pixels[3] = INFINITY;  // a miss in a raw distance image
+  ImageWriterProcess writer;
+  ASSERT_TRUE(writer.Start());
+  OutputFile out((d / "z.exr").string());
+  ASSERT_TRUE(out.Write(z, PixelEncoding::kLinear, &writer, nullptr));
+  out.Commit();
+  const Image back = ReadImage((d / "z.exr").string());
+  ASSERT_EQ(back.pixels.size(), z.pixels.size());
+  for (size_t i = 0; i < z.pixels.size(); ++i) EXPECT_EQ(back.pixels[i], z.pixels[i]) << i;
+}
+
+// Whether this process has loaded the image module already (a writer forked from it inherits it).
+bool ModuleLoadedHere() {
+  for (const std::string& path : ImageModuleCandidates())
+    if (void* h = ::dlopen(path.c_str(), RTLD_LAZY | RTLD_NOLOAD)) {
+      ::dlclose(h);
+      return true;
+    }
+  return false;
+}
+
+TEST(ImageWriterProcess, AMissingModuleIsTheWritersError) {
+  // CTest runs each test in a process of its own; run alone, the module is not loaded yet.
+  if (ModuleLoadedHere()) GTEST_SKIP() << "an earlier test in this process loaded the module";
+  const fs::path d = TestDir("missing");
+  const std::string missing = (d / "no-such-module.so").string();
+  ASSERT_EQ(::setenv("CSGRT_IMAGE_MODULE", missing.c_str(), 1), 0);
+  ImageWriterProcess writer;
+  const bool started = writer.Start();  // the writer reads the variable when it loads
+  ::unsetenv("CSGRT_IMAGE_MODULE");
+  ASSERT_TRUE(started);
+  OutputFile out((d / "a.png").string());
+  try {
+    out.Write(Gradient(4, 4), PixelEncoding::kLinear, &writer, nullptr);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("cannot load csgrt's image module"), std::string::npos) << m;
+    EXPECT_NE(m.find(missing + " (no such file)"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(writer.Running());
+}
+
+TEST(ImageWriterProcess, CancelStopsTheWriter) {
+  const fs::path d = TestDir("cancel");
+  ImageWriterProcess writer;
+  ASSERT_TRUE(writer.Start());
+  const pid_t pid = writer.Pid();
+  std::atomic<bool> cancel{true};
+  OutputFile out((d / "a.png").string());
+  EXPECT_FALSE(out.Write(Gradient(4, 4), PixelEncoding::kLinear, &writer, &cancel));
+  EXPECT_FALSE(writer.Running());
+  EXPECT_TRUE(Reaped(pid));  // killed and reaped before Write returned: it writes no more
+}
+
+TEST(ImageWriterProcess, AWriterThatDiesIsAnError) {
+  const fs::path d = TestDir("dies");
+  ImageWriterProcess writer;
+  ASSERT_TRUE(writer.Start());
+  ASSERT_EQ(::kill(writer.Pid(), SIGKILL), 0);
+  OutputFile out((d / "a.png").string());
+  try {
+    out.Write(Gradient(4, 4), PixelEncoding::kLinear, &writer, nullptr);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("the image writer process ended before writing it (killed by signal 9)"),
+              std::string::npos)
+        << m;
+  }
+  EXPECT_FALSE(writer.Running());
+}
+
+TEST(ImageWriterProcess, AnUnusedWriterIsReaped) {
+  pid_t pid;
+  {
+    ImageWriterProcess writer;
+    ASSERT_TRUE(writer.Start());
+    pid = writer.Pid();
+    EXPECT_TRUE(writer.Running());
+  }
+  EXPECT_TRUE(Reaped(pid));
+}
+
+}  // namespace
+}  // namespace csgrt
