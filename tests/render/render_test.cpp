@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -534,25 +535,42 @@ const char* kSmallScene = R"({
   "scene": { "sphere": { "center": [0, 0, 0], "radius": 1 } }
 })";
 
+// Reads on a thread of its own, which exits before the process does: LeakSanitizer (gcc 12)
+// crashes at exit walking a live thread's dynamic TLS blocks of OpenImageIO's libraries
+// ("Tracer caught signal 11" in the ASan lane), depending on how the test binary is laid out.
+Image ReadImageOnAThread(const std::string& path) {
+  Image img;
+  std::exception_ptr error;
+  std::thread([&] {
+    try {
+      img = ReadImage(path);
+    } catch (...) {
+      error = std::current_exception();
+    }
+  }).join();
+  if (error) std::rethrow_exception(error);
+  return img;
+}
+
 TEST(RenderCommand, WritesImagesOfEachType) {
   ASSERT_TRUE(fs::exists(kCsgrt)) << kCsgrt;
   const fs::path d = CliDir("types");
   WriteText(d / "s.json", kSmallScene);
   for (const char* name : {"a.png", "a.tga", "a.jpg", "a.exr"}) {
     EXPECT_EQ(RunCsgrt({"render", (d / "s.json").string(), "-o", (d / name).string()}), 0) << name;
-    const Image img = ReadImage((d / name).string());
+    const Image img = ReadImageOnAThread((d / name).string());
     EXPECT_EQ(img.width, 40);
     EXPECT_EQ(img.height, 30);
   }
   EXPECT_EQ(RunCsgrt({"render", (d / "s.json").string(), "-o", (d / "b.png").string(),
                       "--imgsize=24,12", "--mode", "normal", "--samples", "4", "--threads", "2"}),
             0);
-  EXPECT_EQ(ReadImage((d / "b.png").string()).width, 24);
+  EXPECT_EQ(ReadImageOnAThread((d / "b.png").string()).width, 24);
   // Raw distances in EXR: the centre sees the sphere at 4, a corner sees nothing (+inf).
   EXPECT_EQ(RunCsgrt({"render", (d / "s.json").string(), "-o", (d / "z.exr").string(), "--mode",
                       "distance"}),
             0);
-  const Image z = ReadImage((d / "z.exr").string());
+  const Image z = ReadImageOnAThread((d / "z.exr").string());
   ASSERT_EQ(z.channels, 1);
   EXPECT_NEAR(z.At(20, 15)[0], 4.0, 0.01);
   EXPECT_TRUE(std::isinf(z.At(0, 0)[0]));
