@@ -17,6 +17,7 @@
 
 #include "render/image_io.h"
 #include "render/image_module.h"
+#include "render/read_image_on_a_thread.h"
 
 namespace csgrt {
 namespace {
@@ -59,7 +60,7 @@ TEST(ImageWriterProcess, WritesWhatItIsSent) {
   EXPECT_TRUE(Reaped(pid));
   EXPECT_GT(writer.WriterPeakKb(), 0);
   EXPECT_EQ(writer.SecondsWaitedForModule() >= 0, true);
-  const Image back = ReadImage((d / "a.png").string());  // in this process
+  const Image back = ReadImageOnAThread((d / "a.png").string());  // in this process
   ASSERT_EQ(back.width, 40);
   ASSERT_EQ(back.height, 30);
   ASSERT_EQ(back.channels, 3);
@@ -77,7 +78,7 @@ TEST(ImageWriterProcess, FloatImagesGoThroughToo) {
   OutputFile out((d / "z.exr").string());
   ASSERT_TRUE(out.Write(z, PixelEncoding::kLinear, &writer, nullptr));
   out.Commit();
-  const Image back = ReadImage((d / "z.exr").string());
+  const Image back = ReadImageOnAThread((d / "z.exr").string());
   ASSERT_EQ(back.pixels.size(), z.pixels.size());
   for (size_t i = 0; i < z.pixels.size(); ++i) EXPECT_EQ(back.pixels[i], z.pixels[i]) << i;
 }

@@ -20,6 +20,7 @@
 
 #include "golden/test_scenes.h"
 #include "render/image_io.h"
+#include "render/read_image_on_a_thread.h"
 #include "render/renderer.h"
 #include "render/shading.h"
 
@@ -534,23 +535,6 @@ const char* kSmallScene = R"({
   "lights": [ { "point": { "position": [3, 3, 3], "intensity": [20, 20, 20] } } ],
   "scene": { "sphere": { "center": [0, 0, 0], "radius": 1 } }
 })";
-
-// Reads on a thread of its own, which exits before the process does: LeakSanitizer (gcc 12)
-// crashes at exit walking a live thread's dynamic TLS blocks of OpenImageIO's libraries
-// ("Tracer caught signal 11" in the ASan lane), depending on how the test binary is laid out.
-Image ReadImageOnAThread(const std::string& path) {
-  Image img;
-  std::exception_ptr error;
-  std::thread([&] {
-    try {
-      img = ReadImage(path);
-    } catch (...) {
-      error = std::current_exception();
-    }
-  }).join();
-  if (error) std::rethrow_exception(error);
-  return img;
-}
 
 TEST(RenderCommand, WritesImagesOfEachType) {
   ASSERT_TRUE(fs::exists(kCsgrt)) << kCsgrt;
