@@ -9,13 +9,12 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <ctime>
 #include <stdexcept>
-#include <vector>
 
 #include "render/image_module.h"
 
@@ -43,41 +42,10 @@ struct ReplyHeader {
   int64_t peakKb;
 };
 
-double MonotonicSeconds() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-// Blocking I/O for the writer, which has nothing else to do.
-bool ReceiveAll(int fd, void* data, size_t n) {
-  char* p = static_cast<char*>(data);
-  while (n > 0) {
-    const ssize_t got = ::recv(fd, p, n, MSG_WAITALL);
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) return false;
-    p += got;
-    n -= static_cast<size_t>(got);
-  }
-  return true;
-}
-
-bool SendAll(int fd, const void* data, size_t n) {
-  const char* p = static_cast<const char*>(data);
-  while (n > 0) {
-    const ssize_t sent = ::send(fd, p, n, MSG_NOSIGNAL);
-    if (sent < 0 && errno == EINTR) continue;
-    if (sent <= 0) return false;
-    p += sent;
-    n -= static_cast<size_t>(sent);
-  }
-  return true;
-}
-
 enum class Transfer { kDone, kCancelled, kBroken };
 
-// The parent's side: waits in short polls so that an interrupt is noticed while the writer is
-// still loading or writing.
+// Moves n bytes through the socket in short polls, so that the parent notices an interrupt
+// (cancel) while the writer is still loading or writing; the writer passes no cancel.
 Transfer Move(int fd, bool sending, char* p, size_t n, const std::atomic<bool>* cancel) {
   while (n > 0) {
     if (cancel && cancel->load()) return Transfer::kCancelled;
@@ -95,6 +63,14 @@ Transfer Move(int fd, bool sending, char* p, size_t n, const std::atomic<bool>* 
   return Transfer::kDone;
 }
 
+Transfer Send(int fd, const void* data, size_t n, const std::atomic<bool>* cancel = nullptr) {
+  return Move(fd, true, const_cast<char*>(static_cast<const char*>(data)), n, cancel);
+}
+
+Transfer Receive(int fd, void* data, size_t n, const std::atomic<bool>* cancel = nullptr) {
+  return Move(fd, false, static_cast<char*>(data), n, cancel);
+}
+
 [[noreturn]] void WriterMain(int fd, int pixelsFd, pid_t parent) {
   // The parent decides what an interrupt means; the writer dies with it.
   std::signal(SIGINT, SIG_IGN);
@@ -109,14 +85,14 @@ Transfer Move(int fd, bool sending, char* p, size_t n, const std::atomic<bool>* 
   } catch (const std::exception& e) {
     loadError = e.what();
   }
-  if (!SendAll(fd, &kReady, 1)) ::_exit(0);
+  if (Send(fd, &kReady, 1) != Transfer::kDone) ::_exit(0);
 
   RequestHeader h{};
-  if (!ReceiveAll(fd, &h, sizeof h)) ::_exit(0);  // the render ended without an image
+  if (Receive(fd, &h, sizeof h) != Transfer::kDone) ::_exit(0);  // the render ended, no image
   std::string path(h.pathSize, '\0'), format(h.formatSize, '\0'),
       colorSpace(h.colorSpaceSize, '\0'), channelName(h.channelNameSize, '\0');
   for (std::string* s : {&path, &format, &colorSpace, &channelName})
-    if (!ReceiveAll(fd, s->data(), s->size())) ::_exit(0);
+    if (Receive(fd, s->data(), s->size()) != Transfer::kDone) ::_exit(0);
   void* pixels = ::mmap(nullptr, h.pixelBytes, PROT_READ, MAP_SHARED, pixelsFd, 0);
 
   ReplyHeader reply{};
@@ -148,8 +124,8 @@ Transfer Move(int fd, bool sending, char* p, size_t n, const std::atomic<bool>* 
   ::getrusage(RUSAGE_SELF, &ru);
   reply.peakKb = ru.ru_maxrss;
   reply.messageSize = static_cast<uint32_t>(message.size());
-  SendAll(fd, &reply, sizeof reply);
-  SendAll(fd, message.data(), message.size());
+  Send(fd, &reply, sizeof reply);
+  Send(fd, message.data(), message.size());
   ::_exit(0);  // no exit handlers: they belong to the parent
 }
 
@@ -226,10 +202,10 @@ bool ImageWriterProcess::StillLoading(int waitMs) const {
 bool ImageWriterProcess::Write(const CsgrtImageWriteRequest& rq, size_t pixelBytes,
                                const std::atomic<bool>* cancel) {
   if (pid_ <= 0) throw std::logic_error("ImageWriterProcess::Write: the writer is not running");
-  const double start = MonotonicSeconds();
+  const auto start = std::chrono::steady_clock::now();
   char ready = 0;
-  Transfer t = Move(fd_, false, &ready, 1, cancel);
-  waited_ = MonotonicSeconds() - start;
+  Transfer t = Receive(fd_, &ready, 1, cancel);
+  waited_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (t == Transfer::kDone && ready != kReady) t = Transfer::kBroken;
   const std::string path = rq.path, format = rq.format, colorSpace = rq.colorSpace,
                     channelName = rq.channelName ? rq.channelName : "";
@@ -247,19 +223,20 @@ bool ImageWriterProcess::Write(const CsgrtImageWriteRequest& rq, size_t pixelByt
   h.hasChannelName = rq.channelName != nullptr;
   h.pixelBytes = pixelBytes;
 
-  if (t == Transfer::kDone) t = Move(fd_, true, reinterpret_cast<char*>(&h), sizeof h, cancel);
-  for (const std::string* s : {&path, &format, &colorSpace, &channelName})
-    if (t == Transfer::kDone) t = Move(fd_, true, const_cast<char*>(s->data()), s->size(), cancel);
+  // The pixels first: the writer reads them as soon as the request has arrived.
   if (t == Transfer::kDone && !SharePixels(rq.pixels, pixelBytes)) {
+    const std::string why = std::strerror(errno);  // before Stop's calls can change errno
     Stop();
-    throw std::runtime_error(
-        path + ": cannot share the pixels with the image writer process: " + std::strerror(errno));
+    throw std::runtime_error(path +
+                             ": cannot share the pixels with the image writer process: " + why);
   }
+  if (t == Transfer::kDone) t = Send(fd_, &h, sizeof h, cancel);
+  for (const std::string* s : {&path, &format, &colorSpace, &channelName})
+    if (t == Transfer::kDone) t = Send(fd_, s->data(), s->size(), cancel);
   ReplyHeader reply{};
-  if (t == Transfer::kDone)
-    t = Move(fd_, false, reinterpret_cast<char*>(&reply), sizeof reply, cancel);
+  if (t == Transfer::kDone) t = Receive(fd_, &reply, sizeof reply, cancel);
   std::string message(t == Transfer::kDone ? reply.messageSize : 0, '\0');
-  if (t == Transfer::kDone) t = Move(fd_, false, message.data(), message.size(), cancel);
+  if (t == Transfer::kDone) t = Receive(fd_, message.data(), message.size(), cancel);
 
   if (t == Transfer::kCancelled) {
     Stop();  // killed and reaped before the caller removes the file it may be writing
