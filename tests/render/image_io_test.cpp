@@ -11,18 +11,14 @@
 #include <vector>
 
 #include "render/image_io.h"
+#include "render/test_images.h"
 
 namespace csgrt {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TestDir(const std::string& name) {
-  const fs::path d = fs::path(CSGRT_BINARY_DIR) / "test-out" / "image_io" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path TestDir(const std::string& name) { return FreshTestDir("image_io", name); }
 
 std::string Slurp(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -35,15 +31,6 @@ std::vector<std::string> Listing(const fs::path& d) {
   for (const auto& e : fs::directory_iterator(d)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
-}
-
-Image Gradient(int w, int h, int c) {
-  Image img(w, h, c);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int k = 0; k < c; ++k)
-        img.At(x, y)[k] = static_cast<float>((x + 3 * y + 7 * k) % 256) / 255;
-  return img;
 }
 
 TEST(ImageIo, FormatsByExtension) {

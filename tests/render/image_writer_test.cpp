@@ -17,34 +17,31 @@
 
 #include "render/image_io.h"
 #include "render/image_module.h"
-#include "render/read_image_on_a_thread.h"
+#include "render/test_images.h"
 
 namespace csgrt {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TestDir(const std::string& name) {
-  const fs::path d = fs::path(CSGRT_BINARY_DIR) / "test-out" / "image_writer" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path TestDir(const std::string& name) { return FreshTestDir("image_writer", name); }
 
-Image Gradient(int w, int h) {
-  Image img(w, h, 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int k = 0; k < 3; ++k)
-        img.At(x, y)[k] = static_cast<float>((x + 3 * y + 7 * k) % 256) / 255;
-  return img;
+// The message of the error writing a small image through writer into d, or "" if none.
+std::string WriteError(const fs::path& d, ImageWriterProcess& writer) {
+  OutputFile out((d / "a.png").string());
+  try {
+    out.Write(Gradient(4, 4, 3), PixelEncoding::kLinear, &writer, nullptr);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
 }
 
 bool Reaped(pid_t pid) { return ::waitpid(pid, nullptr, WNOHANG) < 0 && errno == ECHILD; }
 
 TEST(ImageWriterProcess, WritesWhatItIsSent) {
   const fs::path d = TestDir("writes");
-  const Image img = Gradient(40, 30);
+  const Image img = Gradient(40, 30, 3);
   ImageWriterProcess writer;
   ASSERT_TRUE(writer.Start());
   const pid_t pid = writer.Pid();
@@ -103,15 +100,9 @@ TEST(ImageWriterProcess, AMissingModuleIsTheWritersError) {
   const bool started = writer.Start();  // the writer reads the variable when it loads
   ::unsetenv("CSGRT_IMAGE_MODULE");
   ASSERT_TRUE(started);
-  OutputFile out((d / "a.png").string());
-  try {
-    out.Write(Gradient(4, 4), PixelEncoding::kLinear, &writer, nullptr);
-    FAIL() << "no error";
-  } catch (const std::runtime_error& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("cannot load csgrt's image module"), std::string::npos) << m;
-    EXPECT_NE(m.find(missing + " (no such file)"), std::string::npos) << m;
-  }
+  const std::string m = WriteError(d, writer);
+  EXPECT_NE(m.find("cannot load csgrt's image module"), std::string::npos) << m;
+  EXPECT_NE(m.find(missing + " (no such file)"), std::string::npos) << m;
   EXPECT_FALSE(writer.Running());
 }
 
@@ -122,7 +113,7 @@ TEST(ImageWriterProcess, CancelStopsTheWriter) {
   const pid_t pid = writer.Pid();
   std::atomic<bool> cancel{true};
   OutputFile out((d / "a.png").string());
-  EXPECT_FALSE(out.Write(Gradient(4, 4), PixelEncoding::kLinear, &writer, &cancel));
+  EXPECT_FALSE(out.Write(Gradient(4, 4, 3), PixelEncoding::kLinear, &writer, &cancel));
   EXPECT_FALSE(writer.Running());
   EXPECT_TRUE(Reaped(pid));  // killed and reaped before Write returned: it writes no more
 }
@@ -132,16 +123,10 @@ TEST(ImageWriterProcess, AWriterThatDiesIsAnError) {
   ImageWriterProcess writer;
   ASSERT_TRUE(writer.Start());
   ASSERT_EQ(::kill(writer.Pid(), SIGKILL), 0);
-  OutputFile out((d / "a.png").string());
-  try {
-    out.Write(Gradient(4, 4), PixelEncoding::kLinear, &writer, nullptr);
-    FAIL() << "no error";
-  } catch (const std::runtime_error& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("the image writer process ended before writing it (killed by signal 9)"),
-              std::string::npos)
-        << m;
-  }
+  const std::string m = WriteError(d, writer);
+  EXPECT_NE(m.find("the image writer process ended before writing it (killed by signal 9)"),
+            std::string::npos)
+      << m;
   EXPECT_FALSE(writer.Running());
 }
 

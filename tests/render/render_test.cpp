@@ -20,9 +20,9 @@
 
 #include "golden/test_scenes.h"
 #include "render/image_io.h"
-#include "render/read_image_on_a_thread.h"
 #include "render/renderer.h"
 #include "render/shading.h"
+#include "render/test_images.h"
 
 extern char** environ;
 
@@ -488,12 +488,7 @@ namespace fs = std::filesystem;
 
 const std::string kCsgrt = std::string(CSGRT_BINARY_DIR) + "/csgrt";
 
-fs::path CliDir(const std::string& name) {
-  const fs::path d = fs::path(CSGRT_BINARY_DIR) / "test-out" / "render_cli" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path CliDir(const std::string& name) { return FreshTestDir("render_cli", name); }
 
 pid_t Spawn(const std::vector<std::string>& args) {
   std::vector<char*> argv;

@@ -1,9 +1,8 @@
-// ReadImage for tests, on a thread of its own that exits before the process does: gcc 12's
-// LeakSanitizer crashes at exit walking a live thread's dynamic TLS blocks of OpenImageIO's
-// libraries ("Tracer caught signal 11" in the ASan lane), depending on the binary's layout.
+// Helpers the image tests share: a fresh output folder, a test pattern, and reading an image back.
 #pragma once
 
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <thread>
 
@@ -11,6 +10,28 @@
 
 namespace csgrt {
 
+// An empty folder <build>/test-out/<suite>/<name> (what was there from an earlier run removed).
+inline std::filesystem::path FreshTestDir(const std::string& suite, const std::string& name) {
+  const std::filesystem::path d =
+      std::filesystem::path(CSGRT_BINARY_DIR) / "test-out" / suite / name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// Every channel value a multiple of 1/255, so 8-bit formats store it exactly.
+inline Image Gradient(int w, int h, int c) {
+  Image img(w, h, c);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int k = 0; k < c; ++k)
+        img.At(x, y)[k] = static_cast<float>((x + 3 * y + 7 * k) % 256) / 255;
+  return img;
+}
+
+// ReadImage on a thread of its own that exits before the process does: gcc 12's LeakSanitizer
+// crashes at exit walking a live thread's dynamic TLS blocks of OpenImageIO's libraries
+// ("Tracer caught signal 11" in the ASan lane), depending on the binary's layout.
 inline Image ReadImageOnAThread(const std::string& path) {
   Image img;
   std::exception_ptr error;
