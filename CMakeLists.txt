@@ -14,7 +14,6 @@ option(CSGRT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CSGRT_BUILD_RENDER "Build the renderer and the csgrt command" ON)
 option(CSGRT_BUILD_REFERENCE "Build the CGAL Nef reference (csg/reference, slow to compile)" ON)
 option(CSGRT_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" OFF)
-option(CSGRT_BUILD_EXAMPLES "Build the C++ API examples" ON)
 set(CSGRT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
 
 include(GNUInstallDirs)
@@ -49,35 +48,40 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-# --- The core library: spans, the CSG tree, primitives ----------------------------------------
-file(GLOB CSGRT_CORE_SOURCES CONFIGURE_DEPENDS csg/*.cpp primitives/*.cpp)
-file(GLOB CSGRT_CORE_HEADERS CONFIGURE_DEPENDS csg/*.h primitives/*.h)
-add_library(csgrt_core STATIC ${CSGRT_CORE_SOURCES})
+# --- The core libraries, bottom to top: base <- primitives <- core (the CSG tree) -------------
+# csg/base: math, spans and their merges, the BVH, located input errors. Depends on nothing else.
+file(GLOB CSGRT_BASE_SOURCES CONFIGURE_DEPENDS csg/base/*.cpp)
+add_library(csgrt_base STATIC ${CSGRT_BASE_SOURCES})
+# primitives/: one file pair per solid; each answers spans along a ray in its own object space.
+file(GLOB CSGRT_PRIMITIVE_SOURCES CONFIGURE_DEPENDS primitives/*.cpp)
+add_library(csgrt_primitives STATIC ${CSGRT_PRIMITIVE_SOURCES})
+# csg/: the Node tree readers build and the compiled tree rays are evaluated against.
+file(GLOB CSGRT_TREE_SOURCES CONFIGURE_DEPENDS csg/*.cpp)
+add_library(csgrt_core STATIC ${CSGRT_TREE_SOURCES})
 add_library(csgrt::core ALIAS csgrt_core)
-set_target_properties(csgrt_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
-target_include_directories(csgrt_core PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/csgrt>)
-target_link_libraries(csgrt_core PUBLIC Eigen3::Eigen csgrt_fp
-                      PRIVATE $<BUILD_INTERFACE:csgrt_warnings>)
+target_link_libraries(csgrt_base PUBLIC Eigen3::Eigen csgrt_fp)
+target_link_libraries(csgrt_primitives PUBLIC csgrt_base)
+target_link_libraries(csgrt_core PUBLIC csgrt_primitives)
+foreach(lib csgrt_base csgrt_primitives csgrt_core)
+  string(REPLACE "csgrt_" "" export_name ${lib})
+  set_target_properties(${lib} PROPERTIES EXPORT_NAME ${export_name} POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${lib} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/csgrt>)
+  target_link_libraries(${lib} PRIVATE $<BUILD_INTERFACE:csgrt_warnings>)
+endforeach()
 
 # --- The CGAL reference (the only code that includes CGAL) ------------------------------------
-if(CSGRT_BUILD_REFERENCE AND EXISTS ${PROJECT_SOURCE_DIR}/csg/reference/CMakeLists.txt)
+if(CSGRT_BUILD_REFERENCE)
   add_subdirectory(csg/reference)
 endif()
 
 # --- The stability suite (csgrt stability and its CTest cases) --------------------------------
-if(EXISTS ${PROJECT_SOURCE_DIR}/csg/stability/CMakeLists.txt)
-  add_subdirectory(csg/stability)
-endif()
+add_subdirectory(csg/stability)
 
 # --- The renderer and the command --------------------------------------------------------------
-if(CSGRT_BUILD_RENDER AND EXISTS ${PROJECT_SOURCE_DIR}/render/CMakeLists.txt)
+if(CSGRT_BUILD_RENDER)
   add_subdirectory(render)
-endif()
-
-if(CSGRT_BUILD_EXAMPLES AND EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
-  add_subdirectory(examples)
 endif()
 
 if(CSGRT_BUILD_TESTS)
@@ -86,12 +90,19 @@ if(CSGRT_BUILD_TESTS)
 endif()
 
 # --- Install: headers, the library and a CMake package (find_package(csgrt)) ------------------
-install(TARGETS csgrt_core csgrt_fp EXPORT csgrtTargets
+# The public API: what a library user builds trees and casts rays with (examples/library_user).
+# Internal headers (the mesh edge helpers, the tree's compiler) are not installed.
+set(CSGRT_PUBLIC_HEADERS
+  csg/base/math.h csg/base/span.h csg/base/bvh.h csg/base/input_error.h
+  primitives/primitive.h primitives/sphere.h primitives/box.h primitives/cone.h
+  primitives/torus.h primitives/halfspace.h primitives/triangle.h primitives/mesh.h
+  primitives/polymesh.h primitives/tessellate.h
+  csg/node.h csg/tree.h)
+install(TARGETS csgrt_base csgrt_primitives csgrt_core csgrt_fp EXPORT csgrtTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/csgrt)
-foreach(h ${CSGRT_CORE_HEADERS})
-  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${h})
-  get_filename_component(dir ${rel} DIRECTORY)
+foreach(h ${CSGRT_PUBLIC_HEADERS})
+  get_filename_component(dir ${h} DIRECTORY)
   install(FILES ${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/csgrt/${dir})
 endforeach()
 install(EXPORT csgrtTargets NAMESPACE csgrt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/csgrt)

@@ -6,7 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "csg/math.h"
+#include "csg/base/math.h"
+#include "csg/base/source_loc.h"
 #include "primitives/primitive.h"
 
 namespace csgrt {
@@ -25,8 +26,8 @@ struct Node {
   // Difference only: the surfaces its subtrahends cut take the minuend's material instead of
   // the cutter's (the default is the cutter's, as in POV-Ray).
   bool cutsTakeMinuendMaterial = false;
-  // Where the node came from (e.g. "scene.json:12:5"), for error messages; may be empty.
-  std::string origin;
+  // Where the node came from (scene.json:12:5), for error messages; empty for trees built in code.
+  SourceLoc origin;
 
   Node() = default;
   Node(const Node&) = delete;

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "csg/base/input_error.h"
+
 namespace csgrt {
 
 std::vector<const SpanList*>& EvalScratch::ListPtrs(size_t depth) {
@@ -42,8 +44,6 @@ constexpr size_t kKeptTallListCapacity = 64;
 // Up to this many subtrahends crossing a ray are subtracted one at a time (each narrowing the
 // window for the next, and stopping once nothing is left); beyond it they are united first.
 constexpr size_t kSequentialSubtrahends = 16;
-
-std::string Where(const Node& n) { return n.origin.empty() ? std::string() : n.origin + ": "; }
 
 }  // namespace
 
@@ -150,9 +150,10 @@ int32_t CsgTree::Compile(const Operand& root, bool underSolidOp, size_t depth) {
       const uint32_t id = static_cast<uint32_t>(leaves_.size() - 1);
       if (!p.IsSolid()) {
         if (solidParent)
-          throw std::invalid_argument(Where(n) + "a " + std::string(p.Name()) +
-                                      " is a surface, not a solid: it cannot be an operand of an "
-                                      "intersection or a difference");
+          throw CompileError(n.origin,
+                             "a " + std::string(p.Name()) +
+                                 " is a surface, not a solid: it cannot be an operand of an "
+                                 "intersection or a difference");
         surfaces_.push_back(id);
         result = -1;
         return true;

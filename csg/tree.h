@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "csg/bvh.h"
+#include "csg/base/bvh.h"
+#include "csg/base/span.h"
 #include "csg/node.h"
-#include "csg/span.h"
 
 namespace csgrt {
 
@@ -23,7 +23,7 @@ struct CompiledLeaf {
   bool identity = true;  // worldFromObject is the identity: no ray transform needed
   int material = kNoMaterial;
   Bounds3 worldBounds;
-  std::string origin;
+  SourceLoc origin;
 };
 
 // What compilation left out or reshaped (reported by --stats).

@@ -2,7 +2,7 @@
 // (cone, torus). Rows of the matrix are the local x, y, z axes in object space.
 #pragma once
 
-#include "csg/math.h"
+#include "csg/base/math.h"
 
 namespace csgrt {
 

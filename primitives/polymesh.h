@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "csg/math.h"
+#include "csg/base/math.h"
 
 namespace csgrt {
 

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "csg/math.h"
-#include "csg/span.h"
+#include "csg/base/math.h"
+#include "csg/base/span.h"
 
 namespace csgrt {
 

@@ -9,7 +9,7 @@
 
 #include <stdexcept>
 
-#include "csg/math.h"
+#include "csg/base/math.h"
 #include "primitives/polymesh.h"
 #include "primitives/primitive.h"
 

@@ -18,42 +18,45 @@ set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRE
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES IMPORTED_GLOBAL TRUE)
 
 # The image module: the only code that links OpenImageIO, loaded at run time when an image is
-# read or written (render/image_module_abi.h says why).
+# read or written (render/image/image_module_abi.h says why).
 set(CSGRT_MODULE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/csgrt)
-add_library(csgrt_oiio MODULE oiio_module.cpp)
+add_library(csgrt_oiio MODULE image/oiio_module.cpp)
 target_include_directories(csgrt_oiio PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(csgrt_oiio PRIVATE OpenImageIO::OpenImageIO csgrt_warnings)
 set_target_properties(csgrt_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS csgrt_oiio LIBRARY DESTINATION ${CSGRT_MODULE_INSTALL_DIR})
 
-# The renderer library: every render/*.cpp but the command's entry point, the image module and
-# the subcommands that need optional parts (the CGAL reference, the stability suite).
-file(GLOB CSGRT_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER CSGRT_RENDER_SOURCES EXCLUDE REGEX "/(main|cmd_check|cmd_stability|oiio_module)\\.cpp$")
+# The renderer library: the renderer itself (render/), the image output (render/image/) but its
+# OpenImageIO module, and the scene readers (render/readers/).
+file(GLOB CSGRT_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/readers/*.cpp)
+list(FILTER CSGRT_RENDER_SOURCES EXCLUDE REGEX "/oiio_module\\.cpp$")
 add_library(csgrt_render STATIC ${CSGRT_RENDER_SOURCES})
 target_link_libraries(csgrt_render
-  PUBLIC csgrt::core TBB::tbb nlohmann_json::nlohmann_json CLI11::CLI11 ${CMAKE_DL_LIBS}
+  PUBLIC csgrt::core TBB::tbb nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
   PRIVATE csgrt_warnings)
 add_dependencies(csgrt_render csgrt_oiio)
 # Where image_module.cpp looks for the module: relative to the installed program, and the build.
 file(RELATIVE_PATH _module_from_bin ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
      ${CMAKE_INSTALL_PREFIX}/${CSGRT_MODULE_INSTALL_DIR})
-set_source_files_properties(image_module.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(image/image_module.cpp PROPERTIES COMPILE_DEFINITIONS
   "CSGRT_MODULE_DIR_FROM_BIN=\"${_module_from_bin}\";CSGRT_MODULE_BUILD_PATH=\"$<TARGET_FILE:csgrt_oiio>\"")
 
-add_executable(csgrt main.cpp)
+# The csgrt command (render/cli/): one file per subcommand. `check` needs the CGAL reference,
+# which a build may leave out (CSGRT_BUILD_REFERENCE=OFF).
+file(GLOB CSGRT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+list(FILTER CSGRT_CLI_SOURCES EXCLUDE REGEX "/(main|cmd_check)\\.cpp$")
+add_library(csgrt_cli STATIC ${CSGRT_CLI_SOURCES})
+target_link_libraries(csgrt_cli PUBLIC csgrt_render csgrt_stability CLI11::CLI11 PRIVATE csgrt_warnings)
+
+add_executable(csgrt cli/main.cpp)
 target_compile_definitions(csgrt PRIVATE CSGRT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(csgrt PRIVATE csgrt_render csgrt_warnings)
-if(TARGET csgrt_reference AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_check.cpp)
-  target_sources(csgrt PRIVATE cmd_check.cpp)
+target_link_libraries(csgrt PRIVATE csgrt_cli csgrt_warnings)
+if(TARGET csgrt_reference)
+  target_sources(csgrt PRIVATE cli/cmd_check.cpp)
   target_link_libraries(csgrt PRIVATE csgrt_reference)
   target_compile_definitions(csgrt PRIVATE CSGRT_HAVE_REFERENCE)
-endif()
-if(TARGET csgrt_stability AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_stability.cpp)
-  target_sources(csgrt PRIVATE cmd_stability.cpp)
-  target_link_libraries(csgrt PRIVATE csgrt_stability)
-  target_compile_definitions(csgrt PRIVATE CSGRT_HAVE_STABILITY)
 endif()
 # Put the command at the top of the build folder: ./build/csgrt
 set_target_properties(csgrt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -7,7 +7,7 @@
 
 #include <cstdint>
 
-#include "csg/math.h"
+#include "csg/base/math.h"
 #include "render/scene.h"
 
 namespace csgrt {

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "csg/math.h"
+#include "csg/base/math.h"
 #include "csg/node.h"
 
 namespace csgrt {

@@ -26,7 +26,7 @@ if(NOT CSGRT_SANITIZE)
 endif()
 # The renderer's suites: cameras, shading, images (render) and golden images (golden).
 if(TARGET csgrt_render)
-  csgrt_test_dir(render csgrt_render)
+  csgrt_test_dir(render csgrt_cli)
   add_dependencies(csgrt_render_tests csgrt)  # the command tests run ./csgrt
   csgrt_test_dir(golden csgrt_render)
   target_link_libraries(csgrt_golden_tests PRIVATE OpenImageIO::OpenImageIO)

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "csg/math.h"
+#include "csg/base/math.h"
+#include "csg/base/span.h"
 #include "csg/node.h"
-#include "csg/span.h"
 #include "primitives/mesh.h"
 #include "primitives/tessellate.h"
 
@@ -47,7 +47,7 @@ struct PolyLeaf {
   Transform worldFromObject;  // the full transform, composed the way CsgTree composes it
   double deviation = 0;       // world-space bound (object bound times the largest stretch)
   bool exact = false;
-  std::string origin;
+  SourceLoc origin;
 };
 
 // The tree's shape over PolyScene::leaves. A union with no children is empty.

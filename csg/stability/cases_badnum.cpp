@@ -4,13 +4,9 @@
 
 #include "csg/stability/cases.h"
 #include "primitives/box.h"
-#include "primitives/sphere.h"
-#ifdef CSGRT_STABILITY_HAVE_CONE
 #include "primitives/cone.h"
-#endif
-#ifdef CSGRT_STABILITY_HAVE_TORUS
+#include "primitives/sphere.h"
 #include "primitives/torus.h"
-#endif
 
 namespace csgrt::stability {
 namespace {
@@ -46,13 +42,9 @@ std::vector<std::shared_ptr<const Primitive>> AllPrimitives() {
   std::vector<std::shared_ptr<const Primitive>> p{
       std::make_shared<Sphere>(Vec3::Zero(), 1),
       std::make_shared<Box>(Vec3::Constant(-1), Vec3::Ones())};
-#ifdef CSGRT_STABILITY_HAVE_CONE
   p.push_back(std::make_shared<Cylinder>(Vec3(0, 0, -1), Vec3(0, 0, 1), 0.5));
   p.push_back(std::make_shared<Cone>(Vec3(0, 0, -1), Vec3(0, 0, 1), 1, 0));
-#endif
-#ifdef CSGRT_STABILITY_HAVE_TORUS
   p.push_back(std::make_shared<Torus>(Vec3::Zero(), Vec3(0, 0, 1), 1, 0.25));
-#endif
   return p;
 }
 

@@ -6,9 +6,7 @@
 #include "primitives/box.h"
 #include "primitives/cone.h"
 #include "primitives/sphere.h"
-#ifdef CSGRT_STABILITY_HAVE_TORUS
 #include "primitives/torus.h"
-#endif
 
 namespace csgrt::stability {
 namespace {
@@ -159,7 +157,6 @@ void AddSceneCases(std::vector<StabilityCase>& v) {
           kids.push_back(P(std::make_shared<Sphere>(Vec3(u(rng), u(rng), u(rng)), r(rng))));
         return SelfHits(*MakeDifference(std::move(kids)), ClassicView(100));
       });
-#ifdef CSGRT_STABILITY_HAVE_TORUS
   Add(v, "self_hits_torus_and_thin_torus",
       "shadow rays from visible hits that re-hit their own surface", [] {
         auto root =
@@ -167,7 +164,6 @@ void AddSceneCases(std::vector<StabilityCase>& v) {
                             P(std::make_shared<Torus>(Vec3(0, 0.5, 0), Vec3(1, 1, 0), 0.8, 1e-3))));
         return SelfHits(*root, ClassicView(100));
       });
-#endif
 }
 
 }  // namespace csgrt::stability

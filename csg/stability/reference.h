@@ -7,7 +7,7 @@
 #include <memory>
 #include <vector>
 
-#include "csg/math.h"
+#include "csg/base/math.h"
 
 namespace csgrt::ref {
 

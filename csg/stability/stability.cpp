@@ -255,19 +255,11 @@ const std::vector<StabilityCase>& StabilityCases() {
   static const std::vector<StabilityCase> cases = [] {
     std::vector<StabilityCase> v;
     stability::AddSphereBoxCases(v);
-#ifdef CSGRT_STABILITY_HAVE_CONE
     stability::AddConeCases(v);
-#endif
-#ifdef CSGRT_STABILITY_HAVE_TORUS
     stability::AddTorusCases(v);
-#endif
     stability::AddCsgCases(v);
-#ifdef CSGRT_STABILITY_HAVE_MESH
     stability::AddMeshCases(v);
-#endif
-#ifdef CSGRT_STABILITY_HAVE_CONE
     stability::AddSceneCases(v);
-#endif
     stability::AddTreeCases(v);
     stability::AddBadNumberCases(v);
     return v;

@@ -1,4 +1,4 @@
-// The numerical stability suite (issue 5): named stress cases, each with an expected answer
+// The numerical stability suite: named stress cases, each with an expected answer
 // derived independently of csgrt (closed form, or a __float128 evaluation), a stated bound, the
 // observed error and pass/fail. `csgrt stability` prints it; tests/stability runs each case as
 // its own GoogleTest.

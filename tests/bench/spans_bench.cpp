@@ -5,7 +5,7 @@
 #include <random>
 #include <vector>
 
-#include "csg/span.h"
+#include "csg/base/span.h"
 #include "primitives/box.h"
 #include "primitives/cone.h"
 #include "primitives/halfspace.h"

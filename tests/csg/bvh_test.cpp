@@ -2,7 +2,7 @@
 // box, maybe a leaf-mate that it misses), once, whatever the split heuristic made of them: checked
 // against testing every box, on spreads that stress the surface area heuristic (overlapping rods,
 // coincident boxes, sizes spanning many orders of magnitude).
-#include "csg/bvh.h"
+#include "csg/base/bvh.h"
 
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 
 #include <random>
 
-#include "csg/span.h"
+#include "csg/base/span.h"
 
 namespace csgrt {
 namespace {

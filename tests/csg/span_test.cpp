@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "csg/span.h"
+#include "csg/base/span.h"
 
 namespace csgrt {
 namespace {

@@ -1,4 +1,4 @@
-# Fuzz harnesses (issue 8): one per reader, one for the ray protocol of `csgrt spans`, one for the
+# Fuzz harnesses: one per reader, one for the ray protocol of `csgrt spans`, one for the
 # span algebra and random CSG trees. Each defines LLVMFuzzerTestOneInput.
 #
 # Always: csgrt_fuzz_replay_<name> links the harness into replay_main.cpp and CTest replays the
@@ -17,7 +17,7 @@ if(CSGRT_BUILD_FUZZERS)
     message(FATAL_ERROR "CSGRT_BUILD_FUZZERS needs clang (CXX=clang++); this is ${CMAKE_CXX_COMPILER_ID}")
   endif()
   # Coverage feedback from the code under test, not only from the harness.
-  foreach(lib csgrt_core csgrt_render)
+  foreach(lib csgrt_base csgrt_primitives csgrt_core csgrt_render)
     if(TARGET ${lib})
       target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
     endif()

@@ -1,13 +1,13 @@
-// libFuzzer harness: the mesh readers (primitives/mesh_io.h), OBJ, OFF or STL by the first byte
+// libFuzzer harness: the mesh readers (render/readers/mesh_io.h), OBJ, OFF or STL by the first byte
 // (STL: ASCII or binary by size, as the reader decides). A parsed mesh is then validated as a
 // solid (std::invalid_argument is the documented answer for an open one) and shot at.
 #include <memory>
 #include <stdexcept>
 
-#include "csg/input_error.h"
+#include "csg/base/input_error.h"
 #include "csg/node.h"
 #include "primitives/mesh.h"
-#include "primitives/mesh_io.h"
+#include "render/readers/mesh_io.h"
 #include "tests/fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,6 +1,6 @@
-// libFuzzer harness: the MIT 6.837 scene reader (render/mit6837.h), then compile and rays.
-#include "csg/input_error.h"
-#include "render/mit6837.h"
+// libFuzzer harness: the MIT 6.837 scene reader (render/readers/mit6837.h), then compile and rays.
+#include "csg/base/input_error.h"
+#include "render/readers/mit6837.h"
 #include "tests/fuzz/reader_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

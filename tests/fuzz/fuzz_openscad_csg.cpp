@@ -1,7 +1,7 @@
-// libFuzzer harness: the OpenSCAD .csg reader (render/openscad_csg.h), exact quadrics or
+// libFuzzer harness: the OpenSCAD .csg reader (render/readers/openscad_csg.h), exact quadrics or
 // OpenSCAD's tessellation by the first byte, then compile and rays.
-#include "csg/input_error.h"
-#include "render/openscad_csg.h"
+#include "csg/base/input_error.h"
+#include "render/readers/openscad_csg.h"
 #include "tests/fuzz/reader_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,6 +1,6 @@
-// libFuzzer harness: the JSON scene reader (render/scene_json.h), then compile and rays.
-#include "csg/input_error.h"
-#include "render/scene_json.h"
+// libFuzzer harness: the JSON scene reader (render/readers/scene_json.h), then compile and rays.
+#include "csg/base/input_error.h"
+#include "render/readers/scene_json.h"
 #include "tests/fuzz/reader_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

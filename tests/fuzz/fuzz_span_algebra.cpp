@@ -1,4 +1,4 @@
-// libFuzzer harness: the span algebra (csg/span.h) and random CSG trees (csg/tree.h).
+// libFuzzer harness: the span algebra (csg/base/span.h) and random CSG trees (csg/tree.h).
 //
 // First byte even: span lists built from the input (ties, zero-length spans, +-inf ends) go
 // through Union, Intersection, Difference, UnionAll, Complement and Clip; every result must keep

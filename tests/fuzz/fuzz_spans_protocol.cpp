@@ -1,16 +1,16 @@
-// libFuzzer harness: the ray protocol of `csgrt spans` (render/spans_protocol.h) on a fixed
+// libFuzzer harness: the ray protocol of `csgrt spans` (render/readers/spans_protocol.h) on a fixed
 // scene (a box minus a sphere, united with a torus and a half-space). Every answer line it
 // writes is read back: "N" and then 2N numbers, sorted, disjoint, never NaN.
 #include <cstdlib>
 #include <memory>
 
-#include "csg/input_error.h"
+#include "csg/base/input_error.h"
 #include "csg/node.h"
 #include "primitives/box.h"
 #include "primitives/halfspace.h"
 #include "primitives/sphere.h"
 #include "primitives/torus.h"
-#include "render/spans_protocol.h"
+#include "render/readers/spans_protocol.h"
 #include "tests/fuzz/fuzz_util.h"
 
 namespace {

@@ -12,7 +12,7 @@
 #include <string>
 #include <string_view>
 
-#include "csg/span.h"
+#include "csg/base/span.h"
 #include "csg/tree.h"
 
 namespace csgrt::fuzz {

@@ -3,7 +3,7 @@
 // lowered so one input stays fast; the limit checks themselves are what the low values test.
 #pragma once
 
-#include "render/scene_load.h"
+#include "render/readers/scene_load.h"
 #include "tests/fuzz/fuzz_util.h"
 
 namespace csgrt::fuzz {

@@ -19,9 +19,9 @@
 #include <functional>
 
 #include "golden/test_scenes.h"
-#include "render/image_io.h"
+#include "render/image/image_io.h"
+#include "render/readers/scene_load.h"
 #include "render/renderer.h"
-#include "render/scene_load.h"
 
 namespace csgrt {
 namespace {

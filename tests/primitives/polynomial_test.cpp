@@ -8,7 +8,7 @@
 #include <unsupported/Eigen/Polynomials>
 #include <vector>
 
-#include "csg/math.h"
+#include "csg/base/math.h"
 
 namespace csgrt {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "csg/math.h"
+#include "csg/base/math.h"
 
 namespace csgrt::testing {
 

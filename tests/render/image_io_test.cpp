@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "render/image_io.h"
+#include "render/image/image_io.h"
 #include "render/test_images.h"
 
 namespace csgrt {

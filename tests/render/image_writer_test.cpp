@@ -1,6 +1,6 @@
 // The image writer process: it writes what it is sent, reports a missing module and its own
 // death as errors, stops at once when cancelled, and is always reaped.
-#include "render/image_writer_process.h"
+#include "render/image/image_writer_process.h"
 
 #include <dlfcn.h>
 #include <gtest/gtest.h>
@@ -15,8 +15,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "render/image_io.h"
-#include "render/image_module.h"
+#include "render/image/image_io.h"
+#include "render/image/image_module.h"
 #include "render/test_images.h"
 
 namespace csgrt {

@@ -1,4 +1,4 @@
-// Issue 8: every input limit (render/scene_load.h SceneLimits, primitives/mesh_io.h MeshLimits)
+// Every input limit (render/readers/scene_load.h SceneLimits, render/readers/mesh_io.h MeshLimits)
 // stops a file that exceeds it with a message naming the limit, for every reader that has it;
 // and every reader's error comes out of the csgrt command as FILE:LINE:COL: message, status 2.
 #include <gtest/gtest.h>
@@ -11,10 +11,10 @@
 #include <iterator>
 #include <string>
 
-#include "csg/input_error.h"
-#include "primitives/mesh_io.h"
-#include "render/scene_limits_option.h"
-#include "render/scene_load.h"
+#include "csg/base/input_error.h"
+#include "render/cli/scene_limits_option.h"
+#include "render/readers/mesh_io.h"
+#include "render/readers/scene_load.h"
 
 namespace csgrt {
 namespace {

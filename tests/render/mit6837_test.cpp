@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "csg/input_error.h"
+#include "csg/base/input_error.h"
 #include "csg/tree.h"
-#include "render/mit6837.h"
+#include "render/readers/mit6837.h"
+#include "render/readers/scene_load.h"
 #include "render/renderer.h"
-#include "render/scene_load.h"
 
 namespace csgrt {
 namespace {

@@ -1,4 +1,4 @@
-// Issue 8, "nothing lost": csgrt render writes a temporary file beside the output and renames it
+// "Nothing lost": csgrt render writes a temporary file beside the output and renames it
 // when complete; SIGINT or SIGTERM during a render leaves no partial file and keeps an earlier
 // output; csgrt writes nothing outside the paths it is given; a missing or read-only output
 // folder is an error before the render starts. All through the csgrt binary.
@@ -227,7 +227,7 @@ TEST_F(NothingLost, ReadOnlyOutputFolderFailsBeforeTheRender) {
   EXPECT_NE(Stderr().find("is not writable"), std::string::npos) << Stderr();
 }
 
-// OpenImageIO lives in a module loaded at run time (render/image_module.h); when it cannot be
+// OpenImageIO lives in a module loaded at run time (render/image/image_module.h); when it cannot be
 // loaded the render fails with a message naming it, and the earlier output stays as it was.
 TEST_F(NothingLost, MissingImageModuleKeepsTheEarlierOutput) {
   const fs::path out = dir_ / "out" / "image.png";

@@ -14,15 +14,15 @@
 #include <string>
 #include <vector>
 
-#include "csg/input_error.h"
+#include "csg/base/input_error.h"
 #include "csg/tree.h"
 #include "primitives/mesh.h"
-#include "primitives/mesh_io.h"
-#include "render/openscad_camera.h"
-#include "render/openscad_csg.h"
-#include "render/openscad_facets.h"
-#include "render/openscad_scad.h"
-#include "render/scene_load.h"
+#include "render/readers/mesh_io.h"
+#include "render/readers/openscad_camera.h"
+#include "render/readers/openscad_csg.h"
+#include "render/readers/openscad_facets.h"
+#include "render/readers/openscad_scad.h"
+#include "render/readers/scene_load.h"
 
 namespace csgrt {
 namespace {

@@ -19,7 +19,7 @@
 #include <thread>
 
 #include "golden/test_scenes.h"
-#include "render/image_io.h"
+#include "render/image/image_io.h"
 #include "render/renderer.h"
 #include "render/shading.h"
 #include "render/test_images.h"

@@ -10,13 +10,13 @@
 #include <optional>
 #include <string>
 
-#include "csg/input_error.h"
+#include "csg/base/input_error.h"
 #include "csg/tree.h"
 #include "primitives/box.h"
 #include "primitives/sphere.h"
 #include "primitives/triangle.h"
-#include "render/scene_json.h"
-#include "render/scene_load.h"
+#include "render/readers/scene_json.h"
+#include "render/readers/scene_load.h"
 
 namespace csgrt {
 namespace {
@@ -250,7 +250,7 @@ TEST(SceneJson, TreeErrorsBecomeInputErrorsAtTheNodesOrigin) {
   s.path = "dir/x.json";
   NodePtr tri =
       MakePrimitive(std::make_shared<Triangle>(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)));
-  tri->origin = "dir/x.json:7:3";
+  tri->origin = SourceLoc{"dir/x.json", 7, 3};
   s.root = MakeDifference(
       Nodes(MakePrimitive(std::make_shared<Sphere>(Vec3::Zero(), 1.0)), std::move(tri)));
   try {
@@ -418,11 +418,11 @@ TEST(SceneJson, FullSceneMeansWhatItSays) {
   EXPECT_EQ(s.root->kind, NodeKind::kDifference);
   EXPECT_EQ(s.root->material, 0);
   EXPECT_TRUE(s.root->cutsTakeMinuendMaterial);
-  EXPECT_EQ(s.root->origin, "t.json:11:14");
+  EXPECT_EQ(s.root->origin.ToString(), "t.json:11:14");
   ASSERT_EQ(s.root->children.size(), 2u);
   EXPECT_EQ(s.root->children[0]->material, kNoMaterial);  // inherits red through the tree
   EXPECT_EQ(s.root->children[1]->material, 1);
-  EXPECT_EQ(s.root->children[1]->origin, "t.json:12:30");
+  EXPECT_EQ(s.root->children[1]->origin.ToString(), "t.json:12:30");
 }
 
 TEST(SceneJson, NearestMaterialWinsAndInlineMaterials) {

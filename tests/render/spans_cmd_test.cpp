@@ -14,10 +14,10 @@
 #include <thread>
 #include <vector>
 
-#include "csg/input_error.h"
-#include "render/scene_json.h"
-#include "render/scene_load.h"
-#include "render/spans_protocol.h"
+#include "csg/base/input_error.h"
+#include "render/readers/scene_json.h"
+#include "render/readers/scene_load.h"
+#include "render/readers/spans_protocol.h"
 
 namespace csgrt {
 namespace {

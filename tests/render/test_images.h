@@ -6,7 +6,7 @@
 #include <string>
 #include <thread>
 
-#include "render/image_io.h"
+#include "render/image/image_io.h"
 
 namespace csgrt {
 

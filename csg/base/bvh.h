@@ -1,0 +1,99 @@
+// A bounding volume hierarchy over a set of boxes: the children of an n-ary CSG node, or the
+// triangles of a mesh. Queries list the items whose boxes a ray segment touches.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "csg/base/math.h"
+
+namespace csgrt {
+
+class Bvh {
+ public:
+  // Items with non-finite boxes (unbounded solids) are never culled: every query reports them.
+  explicit Bvh(const std::vector<Bounds3>& items, int maxLeafSize = 2);
+
+  // Appends to out the indices of the items whose boxes the ray touches within range (and of
+  // their leaf-mates: a leaf's items share its box test), each once and in ascending order,
+  // and returns how many. No
+  // allocation once out has capacity.
+  size_t Query(const Ray& r, TRange range, std::vector<uint32_t>& out) const;
+  // Visits the items whose boxes the ray touches within range, nearest box entry first where the
+  // tree can tell. visit(index, tEnterBox) returns false to stop early. The range can be
+  // narrowed by the visitor through the pointer it receives (e.g. after a closest hit).
+  template <class Visit>
+  void Traverse(const Ray& r, TRange* range, Visit&& visit) const;
+
+  size_t NodeCount() const { return nodes_.size(); }
+  // Levels from the root to the deepest leaf (at most 64 + log2 of the item count).
+  size_t Depth() const { return depth_; }
+  const Bounds3& RootBounds() const { return root_; }
+
+ private:
+  struct Node {
+    Bounds3 bounds;
+    uint32_t first = 0;  // leaf: first index into order_; inner: index of the right child
+    uint32_t count = 0;  // leaf: item count; inner: 0 (left child follows this node)
+    uint8_t axis = 0;
+  };
+  uint32_t Build(std::vector<uint32_t>& idx, std::vector<Vec3>& centroids,
+                 const std::vector<Bounds3>& items, uint32_t begin, uint32_t end, int maxLeaf,
+                 uint32_t depth);
+  static uint32_t SahSplit(std::vector<uint32_t>& idx, const std::vector<Vec3>& centroids,
+                           const std::vector<Bounds3>& items, uint32_t begin, uint32_t end,
+                           const Bounds3& centroidBounds);
+
+  std::vector<Node> nodes_;
+  std::vector<uint32_t> order_;
+  std::vector<uint32_t> unbounded_;
+  Bounds3 root_;
+  size_t depth_ = 0;
+};
+
+template <class Visit>
+void Bvh::Traverse(const Ray& r, TRange* range, Visit&& visit) const {
+  for (uint32_t u : unbounded_)
+    if (!visit(u, range->min)) return;
+  if (nodes_.empty()) return;
+  struct Entry {
+    uint32_t node;
+    double t;
+  };
+  Entry stack[128];
+  int sp = 0;
+  double t0, t1;
+  const Vec3 invDir = r.d.cwiseInverse();  // once per query, not per box
+  if (!nodes_[0].bounds.IntersectP(r, invDir, *range, &t0, &t1)) return;
+  stack[sp++] = {0, t0};
+  while (sp > 0) {
+    const Entry e = stack[--sp];
+    if (e.t > range->max) continue;
+    const Node& n = nodes_[e.node];
+    if (n.count > 0) {
+      for (uint32_t i = 0; i < n.count; ++i)
+        if (!visit(order_[n.first + i], e.t)) return;
+      continue;
+    }
+    // Push the far child first so the near one is visited first.
+    const uint32_t left = e.node + 1, right = n.first;
+    double la, lb, ra, rb;
+    const bool hl = nodes_[left].bounds.IntersectP(r, invDir, *range, &la, &lb);
+    const bool hr = nodes_[right].bounds.IntersectP(r, invDir, *range, &ra, &rb);
+    if (hl && hr) {
+      if (la <= ra) {
+        stack[sp++] = {right, ra};
+        stack[sp++] = {left, la};
+      } else {
+        stack[sp++] = {left, la};
+        stack[sp++] = {right, ra};
+      }
+    } else if (hl) {
+      stack[sp++] = {left, la};
+    } else if (hr) {
+      stack[sp++] = {right, ra};
+    }
+  }
+}
+
+}  // namespace csgrt

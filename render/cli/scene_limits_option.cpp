@@ -1,0 +1,67 @@
+#include "render/cli/scene_limits_option.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <limits>
+
+#include "csg/base/input_error.h"
+
+namespace csgrt {
+
+namespace {
+
+struct LimitField {
+  const char* name;
+  uint64_t max;  // the largest value the member's type holds
+  void (*set)(SceneLimits*, uint64_t);
+};
+
+constexpr uint64_t kIntMax = std::numeric_limits<int>::max();
+// Far beyond any use, and exact in a double, so the range check below is exact too.
+constexpr uint64_t kInt64Max = uint64_t{1} << 62;
+
+const LimitField kFields[] = {
+    {"maxFileBytes", kInt64Max, [](SceneLimits* l, uint64_t v) { l->maxFileBytes = v; }},
+    {"maxWidth", kIntMax, [](SceneLimits* l, uint64_t v) { l->maxWidth = static_cast<int>(v); }},
+    {"maxHeight", kIntMax, [](SceneLimits* l, uint64_t v) { l->maxHeight = static_cast<int>(v); }},
+    {"maxPixels", kInt64Max,
+     [](SceneLimits* l, uint64_t v) { l->maxPixels = static_cast<int64_t>(v); }},
+    {"maxSamples", kIntMax,
+     [](SceneLimits* l, uint64_t v) { l->maxSamples = static_cast<int>(v); }},
+    {"maxDepth", kInt64Max, [](SceneLimits* l, uint64_t v) { l->maxDepth = v; }},
+    {"maxNodes", kInt64Max, [](SceneLimits* l, uint64_t v) { l->maxNodes = v; }},
+    {"maxMeshVertices", kInt64Max, [](SceneLimits* l, uint64_t v) { l->maxMeshVertices = v; }},
+    {"maxMeshTriangles", kInt64Max, [](SceneLimits* l, uint64_t v) { l->maxMeshTriangles = v; }},
+};
+
+}  // namespace
+
+std::string SceneLimitNames() {
+  std::string s;
+  for (const LimitField& f : kFields) s += (s.empty() ? "" : ", ") + std::string(f.name);
+  return s;
+}
+
+void SetSceneLimit(const std::string& assignment, SceneLimits* limits) {
+  auto fail = [&](const std::string& msg) {
+    throw InputError("<command line>", 0, 0, "--limit " + assignment + ": " + msg);
+  };
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos) fail("expected NAME=VALUE, NAME one of " + SceneLimitNames());
+  const std::string name = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  for (const LimitField& f : kFields) {
+    if (name != f.name) continue;
+    // strtod so 1e7 works; the value must be a whole number the member can hold.
+    char* end = nullptr;
+    const double v = text.empty() ? NAN : std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != 0 || !(v >= 1) || v != std::floor(v) ||
+        v > static_cast<double>(f.max))
+      fail("the value must be a whole number from 1 to " + std::to_string(f.max));
+    f.set(limits, static_cast<uint64_t>(v));
+    return;
+  }
+  fail("unknown limit \"" + name + "\" (one of " + SceneLimitNames() + ")");
+}
+
+}  // namespace csgrt

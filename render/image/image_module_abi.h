@@ -1,0 +1,36 @@
+// The C interface between csgrt and its image module (libcsgrt_oiio.so), the only part of csgrt
+// that links OpenImageIO. Debian's OpenImageIO pulls in about 260 shared libraries whose loading
+// costs more than rendering a small scene, so csgrt loads the module only when it reads or
+// writes an image, and the render command starts loading it while it renders
+// (render/image/image_module.h). Plain C types only: both sides may be built apart.
+#pragma once
+
+#include <cstddef>
+
+extern "C" {
+
+// Bumped whenever a struct or a signature below changes.
+#define CSGRT_IMAGE_MODULE_ABI 1
+
+struct CsgrtImageWriteRequest {
+  const char* path;    // the file to write (the caller handles temporary files)
+  const char* format;  // OpenImageIO format name: "png", "openexr", "targa", "jpeg"
+  int width, height, channels;
+  int isFloat;  // pixels are float (else uint8), interleaved, rows top to bottom
+  const void* pixels;
+  const char* colorSpace;   // "Linear" or "sRGB"
+  const char* channelName;  // the name of a one-channel image ("Y", "Z"), or null
+  int jpegQuality;          // 1..100, JPEG only
+  int pngCompressionLevel;  // 0..9, PNG only
+};
+
+// Each returns 1 on success; on failure 0 and a message in error[0..errorSize).
+typedef int (*CsgrtImageAbiFn)(void);
+typedef int (*CsgrtImageWriteFn)(const CsgrtImageWriteRequest* request, char* error,
+                                 size_t errorSize);
+// Reads every channel of the first subimage as float; *pixels is freed with CsgrtImageFreeFn.
+typedef int (*CsgrtImageReadFn)(const char* path, int* width, int* height, int* channels,
+                                float** pixels, char* error, size_t errorSize);
+typedef void (*CsgrtImageFreeFn)(float* pixels);
+
+}  // extern "C"

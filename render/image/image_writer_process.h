@@ -1,0 +1,64 @@
+// The render command's image writer: a child process, forked before any thread exists, that
+// loads the image module (OpenImageIO and its ~260 libraries, about 0.45 s of dynamic linking)
+// while the parent reads and renders the scene, then writes the image it is sent.
+//
+// Why a process and not a thread: loading the libraries maps and relocates hundreds of files,
+// and in the renderer's own address space every mmap/mprotect contends with the render threads'
+// page faults (measured: classic's render phase 0.22 s alone, 0.6 s beside an in-process load,
+// 0.34 s beside a load in another process).
+#pragma once
+
+#include <sys/types.h>
+
+#include <atomic>
+#include <cstddef>
+#include <string>
+
+#include "render/image/image_module_abi.h"
+
+namespace csgrt {
+
+class ImageWriterProcess {
+ public:
+  ImageWriterProcess() = default;
+  // Ends the writer: closes the channel (an idle writer exits on its own), kills a busy one, and
+  // reaps it.
+  ~ImageWriterProcess();
+  ImageWriterProcess(const ImageWriterProcess&) = delete;
+  ImageWriterProcess& operator=(const ImageWriterProcess&) = delete;
+
+  // Forks the writer, which starts loading the image module at once. Call it while the process
+  // has a single thread. False when the writer cannot be started (the caller then loads the
+  // module itself).
+  bool Start();
+  bool Running() const { return pid_ > 0; }
+  pid_t Pid() const { return pid_; }
+  // True while the writer is still loading the module; waits up to waitMs for it to finish.
+  // Safe to call from several threads at once (between Start and Write).
+  bool StillLoading(int waitMs) const;
+
+  // Sends the request and its pixels (pixelBytes of them) and waits until the writer has
+  // written the file rq.path. Throws std::runtime_error with the writer's message (a missing
+  // module, a failed write, a writer that died). When *cancel becomes true the writer is killed
+  // and Write returns false; true once the file is written.
+  bool Write(const CsgrtImageWriteRequest& rq, size_t pixelBytes, const std::atomic<bool>* cancel);
+
+  // After a Write: how long it waited for the module to finish loading, and the writer's peak
+  // resident memory (it runs beside the renderer, so the two add up).
+  double SecondsWaitedForModule() const { return waited_; }
+  long WriterPeakKb() const { return writerPeakKb_; }
+
+ private:
+  // Closes the channel, kills the writer if it still runs, reaps it; its wait status.
+  int Stop();
+  bool SharePixels(const void* pixels, size_t n);
+
+  pid_t pid_ = -1;
+  int fd_ = -1;        // our end of the socket pair
+  int pixelsFd_ = -1;  // the shared memory file the pixels go through
+  mutable std::atomic<bool> loaded_{false};
+  double waited_ = 0;
+  long writerPeakKb_ = 0;
+};
+
+}  // namespace csgrt

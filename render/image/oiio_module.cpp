@@ -1,0 +1,81 @@
+// libcsgrt_oiio.so: image reading and writing through OpenImageIO behind the C interface of
+// render/image/image_module_abi.h. Loaded at run time by render/image/image_module.cpp.
+#include <OpenImageIO/imageio.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "render/image/image_module_abi.h"
+
+namespace {
+
+int Fail(const std::string& message, char* error, size_t errorSize) {
+  if (errorSize > 0) {
+    const size_t n = std::min(message.size(), errorSize - 1);
+    std::memcpy(error, message.data(), n);
+    error[n] = 0;
+  }
+  return 0;
+}
+
+}  // namespace
+
+extern "C" {
+
+__attribute__((visibility("default"))) int csgrt_image_abi(void) { return CSGRT_IMAGE_MODULE_ABI; }
+
+__attribute__((visibility("default"))) int csgrt_image_write(const CsgrtImageWriteRequest* rq,
+                                                             char* error, size_t errorSize) {
+  try {
+    auto out = OIIO::ImageOutput::create(rq->format);
+    if (!out) return Fail(std::string("OpenImageIO cannot write ") + rq->format, error, errorSize);
+    const OIIO::TypeDesc type = rq->isFloat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
+    OIIO::ImageSpec spec(rq->width, rq->height, rq->channels, type);
+    if (rq->channelName) spec.channelnames = {rq->channelName};
+    spec.attribute("oiio:ColorSpace", rq->colorSpace);
+    spec.attribute("Software", "csgrt");
+    if (std::strcmp(rq->format, "jpeg") == 0) spec.attribute("CompressionQuality", rq->jpegQuality);
+    if (std::strcmp(rq->format, "png") == 0)
+      spec.attribute("png:compressionLevel", rq->pngCompressionLevel);
+    if (!out->open(rq->path, spec))
+      return Fail("cannot write: " + out->geterror(), error, errorSize);
+    const bool ok = out->write_image(type, rq->pixels);
+    const std::string err = ok ? std::string() : out->geterror();
+    if (!out->close() || !ok)
+      return Fail("cannot write: " + (err.empty() ? out->geterror() : err), error, errorSize);
+    return 1;
+  } catch (const std::exception& e) {
+    return Fail(std::string("cannot write: ") + e.what(), error, errorSize);
+  }
+}
+
+__attribute__((visibility("default"))) int csgrt_image_read(const char* path, int* width,
+                                                            int* height, int* channels,
+                                                            float** pixels, char* error,
+                                                            size_t errorSize) {
+  try {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) return Fail("cannot read: " + OIIO::geterror(), error, errorSize);
+    const OIIO::ImageSpec& spec = in->spec();
+    const size_t n = static_cast<size_t>(spec.width) * spec.height * spec.nchannels;
+    std::unique_ptr<float, decltype(&std::free)> data(
+        static_cast<float*>(std::malloc(std::max<size_t>(n, 1) * sizeof(float))), &std::free);
+    if (!data) return Fail("cannot read: out of memory", error, errorSize);
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.get()))
+      return Fail("cannot read: " + in->geterror(), error, errorSize);
+    in->close();
+    *width = spec.width;
+    *height = spec.height;
+    *channels = spec.nchannels;
+    *pixels = data.release();
+    return 1;
+  } catch (const std::exception& e) {
+    return Fail(std::string("cannot read: ") + e.what(), error, errorSize);
+  }
+}
+
+__attribute__((visibility("default"))) void csgrt_image_free(float* pixels) { std::free(pixels); }
+
+}  // extern "C"

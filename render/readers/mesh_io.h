@@ -1,0 +1,54 @@
+// Mesh files: OBJ, OFF and STL (ASCII and binary) into an indexed PolyMesh, and back out.
+//
+// Every problem with a file is a csgrt::InputError naming the file, line and column (binary STL:
+// the byte offset, in the message) and what was expected. Hostile files are bounded: vertex and
+// triangle counts are capped before anything is allocated for them, truncation is detected, and
+// NaN or infinite coordinates are rejected.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "csg/base/input_error.h"
+#include "primitives/mesh.h"
+#include "primitives/polymesh.h"
+
+namespace csgrt {
+
+struct MeshLimits {
+  size_t maxVertices = 10'000'000;
+  size_t maxTriangles = 10'000'000;
+  uint64_t maxFileBytes = uint64_t{1} << 30;  // LoadMesh: the file itself (also /dev/zero)
+};
+
+enum class MeshFormat { kObj, kOff, kStl };
+
+// The format from the file name's extension (.obj, .off, .stl, any case); InputError otherwise.
+MeshFormat MeshFormatFromPath(const std::string& path);
+
+// Reads a mesh file, dispatching on the extension. OBJ: v and f lines (polygons fan-triangulated,
+// 1-based, negative = relative indices, v/vt/vn forms), other lines ignored. OFF: optional
+// [C|N|ST...]OFF header, # comments, polygon faces. STL: ASCII or binary (told apart by size),
+// identical vertices merged exactly so the result is indexed (and closed if the solid is).
+PolyMesh LoadMesh(const std::string& path, const MeshLimits& limits = {});
+// The same from bytes in memory; `name` is the file name used in errors.
+PolyMesh ParseMesh(std::string_view data, MeshFormat format, const std::string& name,
+                   const MeshLimits& limits = {});
+
+// LoadMesh and then Mesh validation (closed, oriented): a mesh that is open, non-manifold or
+// otherwise not a solid is reported as an InputError on the file.
+std::shared_ptr<Mesh> LoadSolidMesh(const std::string& path, const MeshLimits& limits = {});
+
+// Writers (full double precision for OBJ/OFF/ASCII STL; binary STL stores float).
+void WriteObj(const PolyMesh& mesh, std::ostream& out);
+void WriteOff(const PolyMesh& mesh, std::ostream& out);
+void WriteStlAscii(const PolyMesh& mesh, std::ostream& out, const std::string& solidName = "mesh");
+void WriteStlBinary(const PolyMesh& mesh, std::ostream& out);
+// By extension (.stl is written binary); throws std::runtime_error if the file cannot be written.
+void SaveMesh(const PolyMesh& mesh, const std::string& path);
+
+}  // namespace csgrt

@@ -1,0 +1,41 @@
+// The OpenSCAD .csg reader: the flattened CSG tree that `openscad model.scad -o model.csg` writes
+// (syntax in render/readers/openscad-csg.md), read into a csgrt::Scene.
+//
+//   cube, sphere, cylinder (r/r1/r2/d/d1/d2, center), polyhedron (faces clockwise seen from
+//   outside, any polygon size), multmatrix, union, difference, intersection, group, render,
+//   color (becomes a material named by its rgba), and for hand-written files translate, rotate,
+//   scale and mirror. Modifiers: `%` (background) and `*` (disable) drop their subtree from the
+//   solid, `#` (highlight) keeps it unchanged, `!` (root) makes the first such subtree, without
+//   its ancestors, the whole model: what OpenSCAD's own dump does with them.
+//
+// Anything else (hull, minkowski, the extrusions, resize, 2-D nodes, import, ...) is an
+// InputError naming the node and its line. Spheres and cylinders are true quadrics by default;
+// with facets == kOpenScad they are tessellated exactly as OpenSCAD 2021 does
+// (render/readers/openscad_facets.h), so their spans match the mesh OpenSCAD exports.
+#pragma once
+
+#include <string>
+
+#include "render/readers/scene_load.h"
+#include "render/scene.h"
+
+namespace csgrt {
+
+enum class OpenScadFacets { kExact, kOpenScad };
+
+// "exact" or "openscad"; throws std::invalid_argument for anything else.
+OpenScadFacets ParseOpenScadFacets(const std::string& name);
+
+// Parses .csg text; `path` names it in error messages (FILE:LINE:COL) and in scene.path.
+// The scene gets OpenSCAD's default look: the Cornfield colours, two lights that follow the
+// camera, and the default camera of `openscad -o x.png` (render/readers/openscad_camera.h), 512 x
+// 512.
+Scene ReadOpenScadCsg(const std::string& text, const std::string& path,
+                      OpenScadFacets facets = OpenScadFacets::kExact,
+                      const SceneLimits& limits = {});
+
+// Reads a .csg file (its text limited to limits.maxFileBytes).
+Scene LoadOpenScadCsgFile(const std::string& path, OpenScadFacets facets = OpenScadFacets::kExact,
+                          const SceneLimits& limits = {});
+
+}  // namespace csgrt

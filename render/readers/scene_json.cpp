@@ -1,0 +1,908 @@
+// The native JSON scene reader.
+//
+// The format is render/readers/scene-json.md; the README's "Scene format" section is the
+// user's copy. Comments (// and /* */) are allowed. Every error is an InputError at the
+// FILE:LINE:COL of the offending key or value, naming it and what was expected: unknown keys
+// (with a "did you mean"), duplicate keys, wrong types, missing fields, out-of-range numbers.
+//
+// Extensions beyond the starting schema (all optional; the schema's own names keep their meaning):
+//   - "scene" may be an array of nodes: their union.
+//   - Colors ("diffuse", "background", "intensity", ...) may be one number: a grey.
+//   - "material" on a node may be an inline material object instead of a name.
+//   - "cut_material": "minuend" | "cutter" on a difference node: which material the surfaces cut
+//     by the subtrahends show. The default, "cutter", follows POV-Ray.
+//   - "transform" may be a single operation instead of a list. "rotate" also takes [x, y, z]
+//     Euler angles in degrees, applied about x, then y, then z (OpenSCAD's and POV-Ray's rotate),
+//     or a number: degrees about z. "matrix" also takes 4 rows of 4 numbers.
+//   - "sphere": "center" defaults to the origin. "torus": "center" defaults to the origin and
+//     "axis" to +z. "halfspace": "offset" defaults to 0.
+//   - "box": { "size": [x, y, z] or a number, "center": [x, y, z] (default origin) } instead of
+//     "min"/"max".
+//   - "cylinder": { "center", "axis" (default +z), "height", "radius" } instead of "p0"/"p1",
+//     centered on "center" like OpenSCAD's cylinder(center = true).
+//   - camera "direction" instead of "look_at" (the seed's orthographic camera); "up" defaults to
+//     +y; "fov" defaults to 40, "size" to 5. Without a camera the renderer frames the scene.
+//   - point lights: "intensity" defaults to 1; "attenuation": [constant, linear, quadratic]
+//     (default [0, 0, 1], the 1/r^2 falloff). Directional lights: "color" defaults to 1.
+//   - materials: "specular" (default 0) and "shininess" (default 0) for Phong highlights.
+//
+// Limits (render/readers/scene_load.h, SceneLimits): file size, nesting depth, node count, image
+// width, height, pixel count and samples per pixel.
+#include "render/readers/scene_json.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <initializer_list>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "csg/base/input_error.h"
+#include "primitives/box.h"
+#include "primitives/cone.h"
+#include "primitives/halfspace.h"
+#include "primitives/mesh.h"
+#include "primitives/sphere.h"
+#include "primitives/torus.h"
+#include "primitives/triangle.h"
+#include "render/readers/mesh_io.h"
+
+namespace csgrt {
+
+void OffsetToLineColumn(const std::string& text, size_t offset, int* line, int* column) {
+  offset = std::min(offset, text.size());
+  int l = 1;
+  size_t lineStart = 0;
+  for (size_t i = 0; i < offset; ++i)
+    if (text[i] == '\n') {
+      ++l;
+      lineStart = i + 1;
+    }
+  *line = l;
+  *column = static_cast<int>(offset - lineStart) + 1;
+}
+
+namespace {
+
+// ------------------------------------------------------------------------------------------------
+// A small JSON tree that remembers where every value and key starts in the text.
+// ------------------------------------------------------------------------------------------------
+
+struct JValue {
+  enum class Type : uint8_t { kNull, kBool, kNumber, kString, kArray, kObject };
+  Type type = Type::kNull;
+  bool boolean = false;
+  double number = 0;
+  size_t offset = 0;  // where the value starts
+  std::string str;
+  std::vector<JValue> items;       // array elements, or object values
+  std::vector<std::string> keys;   // object keys, parallel to items
+  std::vector<size_t> keyOffsets;  // where each key starts
+};
+
+std::string TypeName(const JValue& v) {
+  switch (v.type) {
+    case JValue::Type::kNull:
+      return "null";
+    case JValue::Type::kBool:
+      return "a boolean";
+    case JValue::Type::kNumber:
+      return "a number";
+    case JValue::Type::kString:
+      return "a string";
+    case JValue::Type::kArray:
+      return "an array";
+    case JValue::Type::kObject:
+      return "an object";
+  }
+  return "?";
+}
+
+struct ParseFailure {
+  size_t offset;
+  std::string message;
+};
+
+// nlohmann's SAX events arrive in the order of the tokens, and only for tokens it has already
+// checked. The SAX interface gives no positions, so the builder re-finds each token's start by
+// skipping from the end of the previous one over whitespace, comments and at most one ',' or ':'
+// (the tokens that raise no event).
+class TreeBuilder {
+ public:
+  TreeBuilder(std::string_view text, size_t maxDepth, size_t maxValues)
+      : text_(text), maxDepth_(maxDepth), maxValues_(maxValues) {}
+
+  bool null() { return Leaf(JValue::Type::kNull, 4); }
+  bool boolean(bool b) {
+    JValue* v = Add(JValue::Type::kBool, b ? 4 : 5);
+    if (!v) return false;
+    v->boolean = b;
+    return true;
+  }
+  bool number_integer(int64_t n) { return Number(static_cast<double>(n)); }
+  bool number_unsigned(uint64_t n) { return Number(static_cast<double>(n)); }
+  bool number_float(double d, const std::string&) { return Number(d); }
+  bool string(std::string& s) {
+    const size_t start = TokenStart();
+    JValue* v = Place(JValue::Type::kString, start);
+    if (!v) return false;
+    v->str = std::move(s);
+    cursor_ = StringEnd(start);
+    return true;
+  }
+  bool binary(nlohmann::json::binary_t&) { return false; }  // not produced by the text parser
+  bool start_object(size_t) { return Open(JValue::Type::kObject); }
+  bool start_array(size_t) { return Open(JValue::Type::kArray); }
+  bool key(std::string& k) {
+    const size_t start = TokenStart();
+    JValue& obj = *stack_.back();
+    obj.keys.push_back(std::move(k));
+    obj.keyOffsets.push_back(start);
+    cursor_ = StringEnd(start);
+    return true;
+  }
+  bool end_object() { return Close(); }
+  bool end_array() { return Close(); }
+  bool parse_error(size_t position, const std::string&, const nlohmann::json::exception& ex) {
+    std::string msg = ex.what();
+    // "[json.exception.parse_error.101] parse error at line 1, column 2: syntax error ..." ->
+    // "syntax error ..."; the location is ours.
+    if (const size_t b = msg.find("] "); b != std::string::npos) msg.erase(0, b + 2);
+    if (msg.rfind("parse error", 0) == 0)
+      if (const size_t c = msg.find(": "); c != std::string::npos) msg.erase(0, c + 2);
+    // Point at the start of the offending token: the lexer has read past it (a whole string,
+    // a number's lookahead), but never beyond the first character that made it fail.
+    const size_t lastRead = position > 0 ? position - 1 : 0;
+    const size_t at = std::min(TokenStart(), lastRead);
+    if (ex.id == 406) {  // number overflow
+      msg = "number " + msg.substr(msg.find('\'')) + " is out of range (not finite)";
+    }
+    failure_ = ParseFailure{at, "JSON " + msg};
+    return false;
+  }
+
+  JValue& root() { return root_; }
+  const ParseFailure& failure() const { return failure_; }
+
+ private:
+  bool Number(double d) {
+    const size_t start = TokenStart();
+    JValue* v = Place(JValue::Type::kNumber, start);
+    if (!v) return false;
+    v->number = d;
+    size_t e = start;
+    while (e < text_.size() &&
+           std::string_view("0123456789+-.eE").find(text_[e]) != std::string_view::npos)
+      ++e;
+    cursor_ = e;
+    return true;
+  }
+  bool Leaf(JValue::Type t, size_t length) { return Add(t, length) != nullptr; }
+  JValue* Add(JValue::Type t, size_t length) {
+    const size_t start = TokenStart();
+    JValue* v = Place(t, start);
+    cursor_ = start + length;
+    return v;
+  }
+  bool Open(JValue::Type t) {
+    const size_t start = TokenStart();
+    if (stack_.size() >= maxDepth_) {
+      failure_ =
+          ParseFailure{start, "nesting is deeper than the limit of " + std::to_string(maxDepth_) +
+                                  " levels (LoadOptions::limits.maxDepth)"};
+      return false;
+    }
+    JValue* v = Place(t, start);
+    if (!v) return false;
+    cursor_ = start + 1;
+    stack_.push_back(v);
+    return true;
+  }
+  bool Close() {
+    cursor_ = TokenStart() + 1;
+    stack_.pop_back();
+    return true;
+  }
+  // A new value at `start`: the root, the next array element, or the value of the last key.
+  // Pointers on the stack stay valid: only the innermost open container grows.
+  // Null (with failure_ set) past the value limit: the tree costs about 170 bytes per value, so
+  // the limit, not the file size, bounds the memory a hostile "[1,1,1,...]" can take.
+  JValue* Place(JValue::Type t, size_t start) {
+    if (++values_ > maxValues_) {
+      failure_ = ParseFailure{start, "the document has more than " + std::to_string(maxValues_) +
+                                         " values (LoadOptions::limits.maxJsonValues)"};
+      return nullptr;
+    }
+    JValue* v;
+    if (stack_.empty()) {
+      v = &root_;
+    } else {
+      stack_.back()->items.emplace_back();
+      v = &stack_.back()->items.back();
+    }
+    v->type = t;
+    v->offset = start;
+    return v;
+  }
+  size_t SkipBlank(size_t i) const {
+    while (i < text_.size()) {
+      const char c = text_[i];
+      if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
+        ++i;
+      } else if (c == '/' && i + 1 < text_.size() && text_[i + 1] == '/') {
+        while (i < text_.size() && text_[i] != '\n') ++i;
+      } else if (c == '/' && i + 1 < text_.size() && text_[i + 1] == '*') {
+        const size_t e = text_.find("*/", i + 2);
+        i = e == std::string_view::npos ? text_.size() : e + 2;
+      } else {
+        break;
+      }
+    }
+    return i;
+  }
+  size_t TokenStart() const {
+    size_t i = SkipBlank(cursor_);
+    if (i < text_.size() && (text_[i] == ',' || text_[i] == ':')) i = SkipBlank(i + 1);
+    return i;
+  }
+  size_t StringEnd(size_t start) const {
+    size_t i = start + 1;
+    while (i < text_.size() && text_[i] != '"') i += text_[i] == '\\' ? 2 : 1;
+    return std::min(i + 1, text_.size());
+  }
+
+  std::string_view text_;
+  size_t maxDepth_;
+  size_t maxValues_;
+  size_t values_ = 0;
+  size_t cursor_ = 0;
+  JValue root_;
+  std::vector<JValue*> stack_;
+  ParseFailure failure_{0, "JSON parse error"};
+};
+
+// ------------------------------------------------------------------------------------------------
+// From the JSON tree to a Scene.
+// ------------------------------------------------------------------------------------------------
+
+size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1] ? 1 : 0)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string Quote(std::string_view s) {
+  std::string q = "\"";
+  for (char c : s.substr(0, 60)) q += (static_cast<unsigned char>(c) < 0x20) ? '?' : c;
+  if (s.size() > 60) q += "...";
+  return q + "\"";
+}
+
+std::string Join(const std::vector<std::string>& v, const char* sep = ", ") {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
+std::string Num(double d) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", d);
+  return buf;
+}
+
+const char* const kShapeKeys[] = {"sphere", "box",          "cylinder",  "cone",
+                                  "torus",  "halfspace",    "triangle",  "mesh",
+                                  "union",  "intersection", "difference"};
+
+class SceneReader {
+ public:
+  SceneReader(const std::string& text, const std::string& path, const LoadOptions& options)
+      : text_(text), path_(path), options_(options) {
+    for (size_t i = 0; i < text.size(); ++i)
+      if (text[i] == '\n') lineStarts_.push_back(i + 1);
+    baseDir_ = std::filesystem::path(path).parent_path();
+  }
+
+  Scene Read() {
+    TreeBuilder builder(text_, options_.limits.maxDepth, options_.limits.maxJsonValues);
+    const bool ok = nlohmann::json::sax_parse(text_, &builder, nlohmann::json::input_format_t::json,
+                                              /*strict=*/true, /*ignore_comments=*/true);
+    if (!ok) Fail(builder.failure().offset, builder.failure().message);
+    scene_.path = path_;
+    scene_.format = "json";
+    ReadTop(builder.root());
+    return std::move(scene_);
+  }
+
+ private:
+  // ---- positions and errors ---------------------------------------------------------------------
+  std::pair<int, int> LineColumn(size_t offset) const {
+    offset = std::min(offset, text_.size());
+    const auto it = std::upper_bound(lineStarts_.begin(), lineStarts_.end(), offset);
+    const size_t lineStart = it == lineStarts_.begin() ? 0 : *(it - 1);
+    return {static_cast<int>(it - lineStarts_.begin()) + 1,
+            static_cast<int>(offset - lineStart) + 1};
+  }
+  [[noreturn]] void Fail(size_t offset, const std::string& message) const {
+    const auto [line, column] = LineColumn(offset);
+    throw InputError(path_, line, column, message);
+  }
+  [[noreturn]] void Fail(const JValue& v, const std::string& message) const {
+    Fail(v.offset, message);
+  }
+  SourceLoc Origin(const JValue& v) const {
+    const auto [line, column] = LineColumn(v.offset);
+    return SourceLoc{path_, line, column};
+  }
+
+  // ---- objects with a known set of keys ---------------------------------------------------------
+  class Fields {
+   public:
+    Fields(const SceneReader& r, const JValue& v, std::string what,
+           std::initializer_list<const char*> allowed)
+        : r_(r), v_(v), what_(std::move(what)), allowed_(allowed) {
+      if (v.type != JValue::Type::kObject)
+        r.Fail(v, what_ + " must be an object, got " + TypeName(v));
+      found_.assign(allowed_.size(), nullptr);
+      for (size_t k = 0; k < v.keys.size(); ++k) {
+        const std::string& key = v.keys[k];
+        size_t idx = allowed_.size();
+        for (size_t a = 0; a < allowed_.size(); ++a)
+          if (key == allowed_[a]) idx = a;
+        if (idx == allowed_.size()) {
+          std::string msg = "unknown key " + Quote(key) + " in " + what_;
+          std::vector<std::string> names;
+          std::string best;
+          size_t bestDistance = 3;  // suggest only names within 2 edits
+          for (const char* a : allowed_) {
+            names.push_back(a);
+            const size_t d = EditDistance(key, a);
+            if (d < bestDistance) bestDistance = d, best = a;
+          }
+          if (!best.empty()) msg += "; did you mean " + Quote(best) + "?";
+          msg += " (expected " +
+                 (names.empty() ? std::string("no keys") : "one of: " + Join(names)) + ")";
+          r.Fail(v.keyOffsets[k], msg);
+        }
+        if (found_[idx]) r.Fail(v.keyOffsets[k], "duplicate key " + Quote(key) + " in " + what_);
+        found_[idx] = &v.items[k];
+      }
+    }
+    const JValue* Get(const char* key) const {
+      for (size_t a = 0; a < allowed_.size(); ++a)
+        if (std::string_view(key) == allowed_[a]) return found_[a];
+      throw std::logic_error(std::string("scene reader: key not declared: ") + key);
+    }
+    const JValue& Need(const char* key) const {
+      const JValue* v = Get(key);
+      if (!v) r_.Fail(v_, what_ + " is missing the required key " + Quote(key));
+      return *v;
+    }
+    const std::string& what() const { return what_; }
+    const JValue& value() const { return v_; }
+
+   private:
+    const SceneReader& r_;
+    const JValue& v_;
+    std::string what_;
+    std::vector<const char*> allowed_;
+    std::vector<const JValue*> found_;
+  };
+
+  // ---- typed values -----------------------------------------------------------------------------
+  double Number(const JValue& v, const std::string& name) const {
+    if (v.type != JValue::Type::kNumber)
+      Fail(v, Quote(name) + " must be a number, got " + TypeName(v));
+    if (!std::isfinite(v.number)) Fail(v, Quote(name) + " must be finite");
+    return v.number;
+  }
+  double Positive(const JValue& v, const std::string& name) const {
+    const double d = Number(v, name);
+    if (!(d > 0)) Fail(v, Quote(name) + " must be positive, got " + Num(d));
+    return d;
+  }
+  double NonNegative(const JValue& v, const std::string& name) const {
+    const double d = Number(v, name);
+    if (!(d >= 0)) Fail(v, Quote(name) + " must not be negative, got " + Num(d));
+    return d;
+  }
+  int Count(const JValue& v, const std::string& name, int64_t max, const char* limitName) const {
+    const double d = Number(v, name);
+    if (d != std::floor(d))  // 800.0 is fine: generators write floats
+      Fail(v, Quote(name) + " must be a whole number, got " + Num(d));
+    if (d < 1) Fail(v, Quote(name) + " must be at least 1, got " + Num(d));
+    if (d > static_cast<double>(max))
+      Fail(v, Quote(name) + " is " + Num(d) + ", above the limit of " + std::to_string(max) +
+                  " (LoadOptions::limits." + limitName + ")");
+    return static_cast<int>(d);
+  }
+  const std::string& String(const JValue& v, const std::string& name) const {
+    if (v.type != JValue::Type::kString)
+      Fail(v, Quote(name) + " must be a string, got " + TypeName(v));
+    return v.str;
+  }
+  const JValue& Array(const JValue& v, const std::string& name, const char* of) const {
+    if (v.type != JValue::Type::kArray)
+      Fail(v, Quote(name) + " must be an array of " + of + ", got " + TypeName(v));
+    return v;
+  }
+  Vec3 Vector(const JValue& v, const std::string& name) const {
+    if (v.type != JValue::Type::kArray || v.items.size() != 3)
+      Fail(v, Quote(name) + " must be an array of 3 numbers, got " +
+                  (v.type == JValue::Type::kArray ? "an array of " + std::to_string(v.items.size())
+                                                  : std::string(TypeName(v))));
+    Vec3 r;
+    for (int i = 0; i < 3; ++i) r[i] = Number(v.items[i], name + "[" + std::to_string(i) + "]");
+    return r;
+  }
+  Vec3 NonZeroVector(const JValue& v, const std::string& name) const {
+    const Vec3 r = Vector(v, name);
+    if (r.squaredNorm() == 0 || !std::isfinite(r.squaredNorm()))
+      Fail(v, Quote(name) + " must be a non-zero vector of moderate size, got " + ToString(r));
+    return r;
+  }
+  // [r, g, b] or one number (a grey); not negative.
+  Vec3 Color(const JValue& v, const std::string& name) const {
+    Vec3 c;
+    if (v.type == JValue::Type::kNumber) {
+      c = Vec3::Constant(Number(v, name));
+    } else if (v.type == JValue::Type::kArray && v.items.size() == 3) {
+      c = Vector(v, name);
+    } else {
+      Fail(v, Quote(name) + " must be a color: [r, g, b] or one number, got " + TypeName(v));
+    }
+    if ((c.array() < 0).any()) Fail(v, Quote(name) + " must not be negative, got " + ToString(c));
+    return c;
+  }
+
+  // ---- top level --------------------------------------------------------------------------------
+  void ReadTop(const JValue& root) {
+    Fields f(*this, root, "the scene file",
+             {"camera", "image", "background", "ambient", "lights", "materials", "scene"});
+    if (const JValue* v = f.Get("materials")) ReadMaterials(*v);
+    if (const JValue* v = f.Get("camera")) ReadCamera(*v);
+    if (const JValue* v = f.Get("image")) ReadImage(*v);
+    if (const JValue* v = f.Get("background")) scene_.background = Color(*v, "background");
+    if (const JValue* v = f.Get("ambient")) scene_.ambient = Color(*v, "ambient");
+    if (const JValue* v = f.Get("lights")) ReadLights(*v);
+    const JValue& s = f.Need("scene");
+    if (s.type == JValue::Type::kArray) {
+      scene_.root = ReadOperator(NodeKind::kUnion, s, "scene");
+      scene_.root->origin = Origin(s);
+    } else {
+      scene_.root = ReadNode(s);
+    }
+  }
+
+  void ReadCamera(const JValue& v) {
+    Fields f(*this, v, "camera", {"type", "eye", "look_at", "direction", "up", "fov", "size"});
+    Camera& c = scene_.camera;
+    const std::string type = f.Get("type") ? String(*f.Get("type"), "type") : "perspective";
+    if (type == "perspective") {
+      c.kind = Camera::Kind::kPerspective;
+      if (const JValue* s = f.Get("size"))
+        Fail(*s, "\"size\" is for orthographic cameras; use \"fov\"");
+      if (const JValue* fov = f.Get("fov")) {
+        c.fovDegrees = Number(*fov, "fov");
+        if (!(c.fovDegrees > 0 && c.fovDegrees < 180))
+          Fail(*fov,
+               "\"fov\" must be between 0 and 180 degrees (exclusive), got " + Num(c.fovDegrees));
+      }
+    } else if (type == "orthographic") {
+      c.kind = Camera::Kind::kOrthographic;
+      c.hitsBehindEye = true;
+      if (const JValue* fov = f.Get("fov"))
+        Fail(*fov, "\"fov\" is for perspective cameras; use \"size\"");
+      if (const JValue* s = f.Get("size")) c.size = Positive(*s, "size");
+    } else {
+      Fail(*f.Get("type"),
+           "camera \"type\" must be \"perspective\" or \"orthographic\", got " + Quote(type));
+    }
+    c.eye = Vector(f.Need("eye"), "eye");
+    const JValue* lookAt = f.Get("look_at");
+    const JValue* dir = f.Get("direction");
+    if (lookAt && dir) Fail(*dir, "camera takes \"look_at\" or \"direction\", not both");
+    if (!lookAt && !dir)
+      Fail(v, "camera is missing the required key \"look_at\" (or \"direction\")");
+    const JValue& aim = lookAt ? *lookAt : *dir;
+    c.direction = lookAt ? Vector(*lookAt, "look_at") - c.eye : Vector(*dir, "direction");
+    if (c.direction.squaredNorm() == 0 || !c.direction.allFinite())
+      Fail(aim, lookAt ? "camera \"look_at\" must differ from \"eye\""
+                       : "camera \"direction\" must be non-zero");
+    const JValue* up = f.Get("up");
+    if (up) c.up = NonZeroVector(*up, "up");
+    // Up and direction span the image plane; when they are (nearly) parallel the camera's basis
+    // is undefined or dominated by rounding. sin(angle) < 1e-9 is about 2e-7 degrees: far below
+    // any deliberate tilt, far above the 1e-16 relative rounding of the cross product.
+    const double sine = c.up.normalized().cross(c.direction.normalized()).norm();
+    if (!(sine > 1e-9))
+      Fail(up ? *up : v, "camera \"up\" " + ToString(c.up) + " is parallel to the view direction " +
+                             ToString(c.direction) + "; choose an up vector across it");
+    scene_.cameraGiven = true;
+  }
+
+  void ReadImage(const JValue& v) {
+    Fields f(*this, v, "image", {"width", "height", "samples"});
+    const SceneLimits& L = options_.limits;
+    if (const JValue* w = f.Get("width")) scene_.width = Count(*w, "width", L.maxWidth, "maxWidth");
+    if (const JValue* h = f.Get("height"))
+      scene_.height = Count(*h, "height", L.maxHeight, "maxHeight");
+    if (const JValue* s = f.Get("samples"))
+      scene_.samples = Count(*s, "samples", L.maxSamples, "maxSamples");
+    if (int64_t{scene_.width} * scene_.height > L.maxPixels)
+      Fail(v, "image is " + std::to_string(scene_.width) + " x " + std::to_string(scene_.height) +
+                  " pixels, above the limit of " + std::to_string(L.maxPixels) +
+                  " (LoadOptions::limits.maxPixels)");
+  }
+
+  void ReadLights(const JValue& v) {
+    Array(v, "lights", "lights");
+    for (size_t i = 0; i < v.items.size(); ++i) {
+      const std::string what = "lights[" + std::to_string(i) + "]";
+      Fields f(*this, v.items[i], what, {"point", "directional"});
+      const JValue* p = f.Get("point");
+      const JValue* d = f.Get("directional");
+      if (p && d) Fail(*d, what + " holds one light: \"point\" or \"directional\", not both");
+      Light light;
+      if (p) {
+        Fields g(*this, *p, what + ".point", {"position", "intensity", "attenuation"});
+        light.kind = Light::Kind::kPoint;
+        light.position = Vector(g.Need("position"), "position");
+        if (const JValue* c = g.Get("intensity")) light.color = Color(*c, "intensity");
+        if (const JValue* a = g.Get("attenuation")) {
+          light.attenuation = Vector(*a, "attenuation");
+          if ((light.attenuation.array() < 0).any() || light.attenuation.squaredNorm() == 0)
+            Fail(*a,
+                 "\"attenuation\" [constant, linear, quadratic] must not be negative and not "
+                 "all zero, got " +
+                     ToString(light.attenuation));
+        }
+      } else if (d) {
+        Fields g(*this, *d, what + ".directional", {"direction", "color"});
+        light.kind = Light::Kind::kDirectional;
+        light.direction = NonZeroVector(g.Need("direction"), "direction");
+        if (const JValue* c = g.Get("color")) light.color = Color(*c, "color");
+      } else {
+        Fail(v.items[i], what + " must hold \"point\" or \"directional\"");
+      }
+      scene_.lights.push_back(light);
+    }
+  }
+
+  Material ReadMaterial(const JValue& v, const std::string& name, const std::string& what) {
+    Fields f(*this, v, what, {"diffuse", "specular", "shininess"});
+    Material m;
+    m.name = name;
+    if (const JValue* d = f.Get("diffuse")) m.diffuse = Color(*d, "diffuse");
+    if (const JValue* s = f.Get("specular")) m.specular = Color(*s, "specular");
+    if (const JValue* s = f.Get("shininess")) m.shininess = NonNegative(*s, "shininess");
+    return m;
+  }
+
+  void ReadMaterials(const JValue& v) {
+    if (v.type != JValue::Type::kObject)
+      Fail(v, "\"materials\" must be an object mapping names to materials, got " + TypeName(v));
+    for (size_t k = 0; k < v.keys.size(); ++k) {
+      const std::string& name = v.keys[k];
+      if (!materialIndex_.emplace(name, static_cast<int>(scene_.materials.size())).second)
+        Fail(v.keyOffsets[k], "duplicate material " + Quote(name));
+      scene_.materials.push_back(ReadMaterial(v.items[k], name, "material " + Quote(name)));
+    }
+  }
+
+  int MaterialRef(const JValue& v) {
+    if (v.type == JValue::Type::kObject) {
+      scene_.materials.push_back(
+          ReadMaterial(v, "<inline " + Origin(v).ToString() + ">", "material"));
+      return static_cast<int>(scene_.materials.size() - 1);
+    }
+    const std::string& name = String(v, "material");
+    const auto it = materialIndex_.find(name);
+    if (it == materialIndex_.end()) {
+      std::vector<std::string> names;
+      for (const auto& [n, i] : materialIndex_) names.push_back(n);
+      std::sort(names.begin(), names.end());
+      Fail(v, "unknown material " + Quote(name) + " (" +
+                  (names.empty() ? std::string("\"materials\" defines none")
+                                 : "defined: " + Join(names)) +
+                  ")");
+    }
+    return it->second;
+  }
+
+  // ---- nodes ------------------------------------------------------------------------------------
+  // Counts the intersections and differences above the node being read.
+  struct SolidOpScope {
+    SolidOpScope(int& n, bool on) : n_(n), on_(on) { n_ += on_; }
+    ~SolidOpScope() { n_ -= on_; }
+    int& n_;
+    bool on_;
+  };
+
+  NodePtr ReadNode(const JValue& v) {
+    if (++nodeCount_ > options_.limits.maxNodes)
+      Fail(v, "the scene has more than " + std::to_string(options_.limits.maxNodes) +
+                  " nodes (LoadOptions::limits.maxNodes)");
+    if (v.type != JValue::Type::kObject)
+      Fail(v, "a scene node must be an object such as {\"sphere\": {...}}, got " + TypeName(v));
+    Fields f(*this, v, "node",
+             {"sphere", "box", "cylinder", "cone", "torus", "halfspace", "triangle", "mesh",
+              "union", "intersection", "difference", "material", "transform", "cut_material"});
+    const char* kind = nullptr;
+    const JValue* body = nullptr;
+    for (const char* k : kShapeKeys)
+      if (const JValue* b = f.Get(k)) {
+        if (kind)
+          Fail(*b, "a node holds exactly one shape or operator, but this one has both " +
+                       Quote(kind) + " and " + Quote(k) + " (put them in a \"union\")");
+        kind = k;
+        body = b;
+      }
+    if (!kind)
+      Fail(v,
+           "a node needs one shape or operator key: sphere, box, cylinder, cone, torus, "
+           "halfspace, triangle, mesh, union, intersection or difference");
+
+    int material = kNoMaterial;
+    if (const JValue* m = f.Get("material")) material = MaterialRef(*m);
+
+    const std::string k = kind;
+    NodePtr node;
+    if (k == "union" || k == "intersection" || k == "difference") {
+      const NodeKind op = k == "union"          ? NodeKind::kUnion
+                          : k == "intersection" ? NodeKind::kIntersection
+                                                : NodeKind::kDifference;
+      node = ReadOperator(op, *body, k);
+    } else {
+      node = MakePrimitive(ReadPrimitive(k, *body));
+    }
+    node->material = material;
+    node->origin = Origin(v);
+    if (const JValue* c = f.Get("cut_material")) {
+      if (node->kind != NodeKind::kDifference)
+        Fail(*c, "\"cut_material\" applies to a \"difference\" only");
+      const std::string& s = String(*c, "cut_material");
+      if (s == "minuend")
+        node->cutsTakeMinuendMaterial = true;
+      else if (s != "cutter")
+        Fail(*c, "\"cut_material\" must be \"minuend\" or \"cutter\", got " + Quote(s));
+    }
+    if (const JValue* t = f.Get("transform")) node->transform = ReadTransform(*t);
+    return node;
+  }
+
+  NodePtr ReadOperator(NodeKind op, const JValue& v, const std::string& name) {
+    Array(v, name, "nodes");
+    if (op != NodeKind::kUnion && v.items.empty())
+      Fail(v, Quote(name) + " needs at least one operand");
+    const SolidOpScope scope(insideSolidOp_, op != NodeKind::kUnion);
+    std::vector<NodePtr> children;
+    children.reserve(v.items.size());
+    for (const JValue& c : v.items) {
+      NodePtr child = ReadNode(c);
+      // A surface (triangle) bounds no volume: it may stand in a top-level union and render,
+      // but it cannot be cut or intersected. Checked here, stricter than the tree compiler (which
+      // would accept it in a union nested inside a difference), so the error points at it.
+      if (insideSolidOp_ > 0 && child->kind == NodeKind::kPrimitive && !child->primitive->IsSolid())
+        Fail(c, "a " + std::string(child->primitive->Name()) +
+                    " is a surface, not a solid: it cannot be an operand of an intersection or "
+                    "a difference (use a closed mesh)");
+      children.push_back(std::move(child));
+    }
+    return MakeOperator(op, std::move(children));
+  }
+
+  std::shared_ptr<const Primitive> ReadPrimitive(const std::string& k, const JValue& v) {
+    try {
+      return BuildPrimitive(k, v);
+    } catch (const std::invalid_argument& e) {
+      // The primitive's own checks, for anything the reader did not catch first.
+      Fail(v, e.what());
+    }
+  }
+
+  std::shared_ptr<const Primitive> BuildPrimitive(const std::string& k, const JValue& v) {
+    if (k == "sphere") {
+      Fields f(*this, v, "sphere", {"center", "radius"});
+      const Vec3 c = f.Get("center") ? Vector(*f.Get("center"), "center") : Vec3::Zero();
+      return std::make_shared<Sphere>(c, Positive(f.Need("radius"), "radius"));
+    }
+    if (k == "box") {
+      Fields f(*this, v, "box", {"min", "max", "size", "center"});
+      if (const JValue* s = f.Get("size")) {
+        if (const JValue* m = f.Get(f.Get("min") ? "min" : "max"))
+          Fail(*m, "box takes \"min\"/\"max\" or \"size\"/\"center\", not both");
+        Vec3 size = s->type == JValue::Type::kNumber ? Vec3::Constant(Number(*s, "size"))
+                                                     : Vector(*s, "size");
+        if (!(size.array() > 0).all())
+          Fail(*s, "box \"size\" must be positive on every axis, got " + ToString(size));
+        const Vec3 c = f.Get("center") ? Vector(*f.Get("center"), "center") : Vec3::Zero();
+        return std::make_shared<Box>(c - 0.5 * size, c + 0.5 * size);
+      }
+      if (const JValue* c = f.Get("center")) Fail(*c, "box \"center\" goes with \"size\"");
+      const Vec3 lo = Vector(f.Need("min"), "min");
+      const Vec3 hi = Vector(f.Need("max"), "max");
+      if (!(lo.array() < hi.array()).all())
+        Fail(v, "degenerate box: \"min\" " + ToString(lo) + " must be below \"max\" " +
+                    ToString(hi) + " on every axis");
+      return std::make_shared<Box>(lo, hi);
+    }
+    if (k == "cylinder") {
+      Fields f(*this, v, "cylinder", {"p0", "p1", "radius", "center", "axis", "height"});
+      const double r = Positive(f.Need("radius"), "radius");
+      if (const JValue* h = f.Get("height")) {
+        if (const JValue* p = f.Get(f.Get("p0") ? "p0" : "p1"))
+          Fail(*p, "cylinder takes \"p0\"/\"p1\" or \"center\"/\"axis\"/\"height\", not both");
+        const double height = Positive(*h, "height");
+        const Vec3 c = f.Get("center") ? Vector(*f.Get("center"), "center") : Vec3::Zero();
+        const Vec3 axis =
+            f.Get("axis") ? NonZeroVector(*f.Get("axis"), "axis").normalized() : Vec3(0, 0, 1);
+        return std::make_shared<Cylinder>(c - 0.5 * height * axis, c + 0.5 * height * axis, r);
+      }
+      for (const char* key : {"center", "axis"})
+        if (const JValue* e = f.Get(key))
+          Fail(*e, "cylinder " + Quote(key) + " goes with \"height\" (or use \"p0\"/\"p1\")");
+      const Vec3 p0 = Vector(f.Need("p0"), "p0"), p1 = Vector(f.Need("p1"), "p1");
+      if (p0 == p1) Fail(v, "degenerate cylinder: \"p0\" and \"p1\" are the same point");
+      return std::make_shared<Cylinder>(p0, p1, r);
+    }
+    if (k == "cone") {
+      Fields f(*this, v, "cone", {"p0", "p1", "r0", "r1"});
+      const Vec3 p0 = Vector(f.Need("p0"), "p0"), p1 = Vector(f.Need("p1"), "p1");
+      const double r0 = NonNegative(f.Need("r0"), "r0"), r1 = NonNegative(f.Need("r1"), "r1");
+      if (r0 == 0 && r1 == 0) Fail(v, "degenerate cone: \"r0\" and \"r1\" are both 0");
+      if (p0 == p1) Fail(v, "degenerate cone: \"p0\" and \"p1\" are the same point");
+      return std::make_shared<Cone>(p0, p1, r0, r1);
+    }
+    if (k == "torus") {
+      Fields f(*this, v, "torus", {"center", "axis", "major", "minor"});
+      const Vec3 c = f.Get("center") ? Vector(*f.Get("center"), "center") : Vec3::Zero();
+      const Vec3 axis = f.Get("axis") ? NonZeroVector(*f.Get("axis"), "axis") : Vec3(0, 0, 1);
+      const double major = Positive(f.Need("major"), "major");
+      const double minor = Positive(f.Need("minor"), "minor");
+      return std::make_shared<Torus>(c, axis, major, minor);
+    }
+    if (k == "halfspace") {
+      Fields f(*this, v, "halfspace", {"normal", "offset"});
+      const Vec3 n = NonZeroVector(f.Need("normal"), "normal");
+      const double offset = f.Get("offset") ? Number(*f.Get("offset"), "offset") : 0.0;
+      return std::make_shared<HalfSpace>(n, offset);
+    }
+    if (k == "triangle") {
+      Fields f(*this, v, "triangle", {"vertices"});
+      const JValue& vs = f.Need("vertices");
+      if (vs.type != JValue::Type::kArray || vs.items.size() != 3)
+        Fail(vs, "triangle \"vertices\" must be an array of 3 points");
+      Vec3 p[3];
+      for (int i = 0; i < 3; ++i) p[i] = Vector(vs.items[i], "vertices[" + std::to_string(i) + "]");
+      if ((p[1] - p[0]).cross(p[2] - p[0]).squaredNorm() == 0)
+        Fail(vs, "degenerate triangle: the vertices are collinear (zero area)");
+      return std::make_shared<Triangle>(p[0], p[1], p[2]);
+    }
+    if (k == "mesh") {
+      Fields f(*this, v, "mesh", {"file"});
+      const JValue& file = f.Need("file");
+      const std::string& name = String(file, "file");
+      if (name.empty()) Fail(file, "mesh \"file\" is empty");
+      std::filesystem::path p(name);
+      if (p.is_relative()) p = baseDir_ / p;
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(p, ec))
+        Fail(file, "mesh file " + Quote(name) + " not found (looked for \"" +
+                       std::filesystem::absolute(p, ec).string() + "\"" +
+                       "; relative paths start at the scene file's folder)");
+      try {
+        MeshLimits limits;
+        limits.maxVertices = options_.limits.maxMeshVertices;
+        limits.maxTriangles = options_.limits.maxMeshTriangles;
+        return LoadSolidMesh(p.string(), limits);
+      } catch (const InputError& e) {
+        // The mesh file's own error, with where the scene uses it.
+        throw InputError(e.file(), e.line(), e.column(),
+                         e.message() + " (mesh used at " + Origin(file).ToString() + ")");
+      } catch (const std::invalid_argument& e) {
+        Fail(file, "mesh " + Quote(name) + ": " + e.what());
+      }
+    }
+    throw std::logic_error("scene reader: unhandled shape " + k);
+  }
+
+  // ---- transforms -------------------------------------------------------------------------------
+  Transform ReadTransform(const JValue& v) {
+    if (v.type == JValue::Type::kObject) return TransformStep(v);
+    Array(v, "transform", "transform steps ({\"scale\"|\"rotate\"|\"translate\"|\"matrix\": ...})");
+    Transform t;
+    for (const JValue& step : v.items) {
+      t = TransformStep(step) * t;  // the first listed is applied first
+      if (!t.Matrix().allFinite() || !t.InverseMatrix().allFinite() ||
+          !(std::isfinite(t.Determinant()) && t.Determinant() != 0))
+        Fail(step, "the transform becomes singular or overflows at this step");
+    }
+    return t;
+  }
+
+  Transform TransformStep(const JValue& v) {
+    Fields f(*this, v, "transform step", {"scale", "rotate", "translate", "matrix"});
+    if (v.keys.size() != 1)
+      Fail(v,
+           "a transform step has exactly one of \"scale\", \"rotate\", \"translate\", "
+           "\"matrix\" (list several steps in an array)");
+    if (const JValue* s = f.Get("scale")) {
+      const Vec3 k = s->type == JValue::Type::kNumber ? Vec3::Constant(Number(*s, "scale"))
+                                                      : Vector(*s, "scale");
+      if ((k.array() == 0).any())
+        Fail(*s, "\"scale\" " + ToString(k) + " has a zero factor: the transform is singular");
+      return Transform::Scale(k);
+    }
+    if (const JValue* r = f.Get("rotate")) {
+      if (r->type == JValue::Type::kNumber)
+        return Transform::Rotate(Vec3(0, 0, 1), Number(*r, "rotate"));
+      if (r->type == JValue::Type::kArray) {
+        const Vec3 e = Vector(*r, "rotate");
+        return Transform::Rotate(Vec3(0, 0, 1), e.z()) * Transform::Rotate(Vec3(0, 1, 0), e.y()) *
+               Transform::Rotate(Vec3(1, 0, 0), e.x());
+      }
+      Fields g(*this, *r, "rotate", {"axis", "degrees"});
+      const Vec3 axis = NonZeroVector(g.Need("axis"), "axis");
+      return Transform::Rotate(axis, Number(g.Need("degrees"), "degrees"));
+    }
+    if (const JValue* t = f.Get("translate")) return Transform::Translate(Vector(*t, "translate"));
+    const JValue& m = *f.Get("matrix");
+    std::vector<const JValue*> nums;
+    if (m.type == JValue::Type::kArray && m.items.size() == 4) {
+      for (const JValue& row : m.items) {
+        if (row.type != JValue::Type::kArray || row.items.size() != 4)
+          Fail(row, "\"matrix\" rows must be arrays of 4 numbers");
+        for (const JValue& x : row.items) nums.push_back(&x);
+      }
+    } else if (m.type == JValue::Type::kArray && m.items.size() == 16) {
+      for (const JValue& x : m.items) nums.push_back(&x);
+    } else {
+      Fail(m, "\"matrix\" must be 16 numbers (row-major) or 4 rows of 4 numbers");
+    }
+    Mat4 a;
+    for (int i = 0; i < 16; ++i) a(i / 4, i % 4) = Number(*nums[i], "matrix");
+    if (a.row(3) != Eigen::RowVector4d(0, 0, 0, 1))
+      Fail(m, "\"matrix\" must be affine: its last row must be [0, 0, 0, 1]");
+    try {
+      return Transform(a);
+    } catch (const std::invalid_argument&) {
+      Fail(m, "\"matrix\" is singular (determinant " + Num(a.topLeftCorner<3, 3>().determinant()) +
+                  "): it flattens the solid");
+    }
+  }
+
+  const std::string& text_;
+  const std::string& path_;
+  const LoadOptions& options_;
+  std::vector<size_t> lineStarts_;
+  std::filesystem::path baseDir_;
+  Scene scene_;
+  std::unordered_map<std::string, int> materialIndex_;
+  size_t nodeCount_ = 0;
+  int insideSolidOp_ = 0;
+};
+
+}  // namespace
+
+Scene ReadJsonScene(const std::string& text, const std::string& path, const LoadOptions& options) {
+  return SceneReader(text, path, options).Read();
+}
+
+}  // namespace csgrt

@@ -1,0 +1,124 @@
+#include "render/readers/scene_load.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <string_view>
+
+#include "csg/base/input_error.h"
+#include "render/readers/mit6837.h"
+#include "render/readers/openscad_csg.h"
+#include "render/readers/openscad_scad.h"
+#include "render/readers/scene_json.h"
+
+namespace csgrt {
+
+namespace {
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// True when the first thing after whitespace and comments is '{'.
+bool LooksLikeJson(std::string_view t) {
+  size_t i = 0;
+  while (i < t.size()) {
+    const char c = t[i];
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
+      ++i;
+    } else if (t.compare(i, 2, "//") == 0) {
+      i = t.find('\n', i);
+      if (i == std::string_view::npos) return false;
+    } else if (t.compare(i, 2, "/*") == 0) {
+      i = t.find("*/", i + 2);
+      if (i == std::string_view::npos) return false;
+      i += 2;
+    } else {
+      return c == '{';
+    }
+  }
+  return false;
+}
+
+std::string DetectFormat(const std::string& path, const std::string& text) {
+  const std::string ext = Lower(std::filesystem::path(path).extension().string());
+  if (ext == ".json" || ext == ".jsonc") return "json";
+  // Other readers add their extensions here.
+  if (ext == ".csg") return "csg";
+  if (ext == ".scad") return "scad";
+  if (LooksLikeJson(text)) return "json";
+  if (LooksLikeMit6837(text)) return "mit6837";
+  return {};
+}
+
+}  // namespace
+
+std::string SupportedSceneFormats() { return "auto, json, csg, scad, mit6837"; }
+
+std::string ReadSceneFile(const std::string& path, uint64_t maxBytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, 0, 0, "is a folder, not a scene file");
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw InputError(path, 0, 0, std::string("cannot open: ") + std::strerror(errno));
+  std::string text;
+  char buf[1 << 16];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+    if (text.size() + n > maxBytes) {
+      std::fclose(f);
+      throw InputError(
+          path, 0, 0,
+          "file is larger than the limit of " + std::to_string(maxBytes) + " bytes (maxFileBytes)");
+    }
+    text.append(buf, n);
+  }
+  const bool failed = std::ferror(f);
+  std::fclose(f);
+  if (failed) throw InputError(path, 0, 0, "read error");
+  return text;
+}
+
+Scene LoadScene(const std::string& path, const LoadOptions& options) {
+  const std::string text = ReadSceneFile(path, options.limits.maxFileBytes);
+  std::string format = options.format.empty() ? "auto" : options.format;
+  if (format == "auto") {
+    format = DetectFormat(path, text);
+    if (format.empty())
+      throw InputError(path, 0, 0,
+                       "unknown scene format (supported: JSON scenes, *.json, or any file "
+                       "starting with '{'; OpenSCAD *.csg and *.scad; MIT 6.837 scenes); name "
+                       "the format with --format");
+  }
+  if (format == "json") return ReadJsonScene(text, path, options);
+  // Other readers add their formats here.
+  if (format == "csg" || format == "scad") {
+    OpenScadFacets facets;
+    try {
+      facets = ParseOpenScadFacets(options.facets);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(path, 0, 0, e.what());
+    }
+    if (format == "csg") return ReadOpenScadCsg(text, path, facets, options.limits);
+    return LoadOpenScadScadFile(path, facets, options.limits);
+  }
+  if (format == "mit6837") return ReadMit6837Scene(text, path, options.limits);
+  throw InputError(
+      path, 0, 0,
+      "unknown scene format \"" + format + "\" (supported: " + SupportedSceneFormats() + ")");
+}
+
+CsgTree CompileSceneTree(const Scene& scene, const CsgTree::Options& options) {
+  if (!scene.root) return CsgTree();
+  try {
+    return CsgTree(*scene.root, options);
+  } catch (const CompileError& e) {
+    // A node built in code has no location: the error is the scene file's.
+    throw InputError(e.where().empty() ? SourceLoc{scene.path} : e.where(), e.message());
+  }
+}
+
+}  // namespace csgrt
