@@ -93,7 +93,7 @@ endif()
 # The public API: what a library user builds trees and casts rays with (examples/library_user).
 # Internal headers (the mesh edge helpers, the tree's compiler) are not installed.
 set(CSGRT_PUBLIC_HEADERS
-  csg/base/math.h csg/base/span.h csg/base/bvh.h csg/base/input_error.h
+  csg/base/math.h csg/base/span.h csg/base/bvh.h csg/base/input_error.h csg/base/source_loc.h
   primitives/primitive.h primitives/sphere.h primitives/box.h primitives/cone.h
   primitives/torus.h primitives/halfspace.h primitives/triangle.h primitives/mesh.h
   primitives/polymesh.h primitives/tessellate.h
