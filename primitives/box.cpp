@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "primitives/tessellate.h"
+
 namespace csgrt {
 
 Box::Box(const Vec3& lo, const Vec3& hi) : lo_(lo), hi_(hi) {
@@ -57,6 +59,13 @@ Vec3 Box::Normal(const Vec3&, uint32_t face) const {
 
 std::string Box::ToString() const {
   return "box{min " + csgrt::ToString(lo_) + ", max " + csgrt::ToString(hi_) + "}";
+}
+
+Tessellation Box::Tessellate(int, TessellationSide, const Bounds3&) const {
+  Tessellation out;
+  out.exact = true;
+  out.mesh = ClippedBox(lo_, hi_, Vec3::Zero(), 0);
+  return out;
 }
 
 }  // namespace csgrt

@@ -22,6 +22,9 @@ class Box final : public Primitive {
   const Vec3& hi() const { return hi_; }
 
  private:
+  // Exact: the 12 triangles of its faces.
+  Tessellation Tessellate(int level, TessellationSide side, const Bounds3& clip) const override;
+
   Vec3 lo_, hi_;
 };
 

@@ -1,9 +1,11 @@
 #include "primitives/cone.h"
 
+#include <array>
 #include <sstream>
 #include <stdexcept>
 
 #include "primitives/local_frame.h"
+#include "primitives/tessellate.h"
 
 namespace csgrt {
 
@@ -27,8 +29,10 @@ Cone::Cone(const Vec3& p0, const Vec3& p1, double r0, double r1)
     throw std::invalid_argument("cone/cylinder: radii must be finite and not negative");
   if (r0 == 0 && r1 == 0) throw std::invalid_argument("cone: at most one radius may be 0");
   height_ = (p1 - p0).norm();
-  if (!(height_ > 0) || !std::isfinite(height_))
+  if (!(height_ > 0))
     throw std::invalid_argument("cone/cylinder: p0 and p1 must differ (zero height)");
+  if (!std::isfinite(height_))
+    throw std::invalid_argument("cone/cylinder: too long (its squared height overflows a double)");
   axis_ = (p1 - p0) / height_;
   frame_ = LocalFrameFromAxis(axis_);
   slope_ = (r1 - r0) / height_;
@@ -36,6 +40,8 @@ Cone::Cone(const Vec3& p0, const Vec3& p1, double r0, double r1)
   hasApex_ = r0 == 0 || r1 == 0;
   apex_ = r0 == 0 ? p0 : p1;
   bounds_ = Padded(Union(DiscBounds(p0, axis_, r0), DiscBounds(p1, axis_, r1)), 4);
+  if (!bounds_.IsFinite())
+    throw std::invalid_argument("cone/cylinder: too large (its bounds overflow a double)");
 }
 
 void Cone::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) const {
@@ -154,6 +160,72 @@ std::string Cylinder::ToString() const {
   s << "cylinder{p0 " << csgrt::ToString(p0()) << ", p1 " << csgrt::ToString(p1()) << ", radius "
     << radius() << "}";
   return s.str();
+}
+
+// Tessellation: a regular n-gon frustum.
+//
+// Ring vertices sit at the angles 2 pi k / n on both caps (so the side quads are planar) at the
+// cap radius r (inner: the polygon is inscribed in the disc) or r / cos(pi / n) (outer: its
+// edges touch the circle). Caps are fans around the cap centre.
+//
+// Deviation: every cross-section z = const of the frustum's side is the chord polygon of the
+// two rings interpolated linearly, so the radial distance of the mesh from the true surface at
+// any height is at most its value at one of the caps; at a cap it lies between the vertex
+// distance rho_k and the chord-midpoint distance mu_k from the axis. Hence
+//   h = max over both rings and k of max(|rho_k - r|, |mu_k - r|),
+// computed from the produced coordinates. The true surface distance is at most the radial one.
+Tessellation Cone::Tessellate(int level, TessellationSide side, const Bounds3&) const {
+  const int n = 8 << level;
+  const Vec3 axisVec = p1_ - p0_;
+  const Vec3 w = axisVec.normalized();
+  const Mat3 frame = LocalFrameFromAxis(w);
+  const Vec3 u = frame.row(0), v = frame.row(1);
+  const double grow = side == TessellationSide::kOuter ? 1 / std::cos(kPi / n) : 1.0;
+  Tessellation out;
+  PolyMesh& m = out.mesh;
+  const std::array<Vec3, 2> centre = {p0_, p1_};
+  const std::array<double, 2> radius = {r0_, r1_};
+  std::array<std::vector<uint32_t>, 2> ring;
+  std::array<uint32_t, 2> centreIndex{};
+  for (int e = 0; e < 2; ++e) {
+    centreIndex[e] = uint32_t(m.vertices.size());
+    m.vertices.push_back(centre[e]);
+    if (radius[e] == 0) {
+      ring[e].assign(n, centreIndex[e]);  // the apex
+      continue;
+    }
+    for (int k = 0; k < n; ++k) {
+      const double a = 2 * kPi * k / n;
+      ring[e].push_back(uint32_t(m.vertices.size()));
+      m.vertices.push_back(centre[e] + (radius[e] * grow) * (std::cos(a) * u + std::sin(a) * v));
+    }
+  }
+  // Counter-clockwise around +w seen from p1's side: u, v, w is right-handed.
+  for (int k = 0; k < n; ++k) {
+    const int k1 = (k + 1) % n;
+    const uint32_t a0 = ring[0][k], a1 = ring[0][k1], b0 = ring[1][k], b1 = ring[1][k1];
+    if (radius[0] != 0) m.triangles.push_back({centreIndex[0], a1, a0});  // cap 0 faces -w
+    if (radius[1] != 0) m.triangles.push_back({centreIndex[1], b0, b1});  // cap 1 faces +w
+    if (radius[0] != 0) m.triangles.push_back({a0, a1, b1});
+    if (radius[1] != 0) m.triangles.push_back({a0, b1, b0});
+  }
+  // Radial distance of a point from the axis line.
+  auto radial = [&](const Vec3& p) {
+    const Vec3 q = p - p0_;
+    return (q - q.dot(w) * w).norm();
+  };
+  double h = 0;
+  for (int e = 0; e < 2; ++e) {
+    if (radius[e] == 0) continue;
+    for (int k = 0; k < n; ++k) {
+      const Vec3& a = m.vertices[ring[e][k]];
+      const Vec3& b = m.vertices[ring[e][(k + 1) % n]];
+      h = std::max(
+          {h, std::abs(radial(a) - radius[e]), std::abs(radial(0.5 * (a + b)) - radius[e])});
+    }
+  }
+  out.deviation = h;
+  return out;
 }
 
 }  // namespace csgrt

@@ -31,6 +31,10 @@ class Cone : public Primitive {
   double r0() const { return r0_; }
   double r1() const { return r1_; }
 
+ protected:
+  // A regular n-gon frustum (cone.cpp bounds its deviation); cylinders too.
+  Tessellation Tessellate(int level, TessellationSide side, const Bounds3& clip) const override;
+
  private:
   Vec3 Local(const Vec3& p) const { return frame_ * (p - p0_); }
 

@@ -2,6 +2,9 @@
 
 #include <sstream>
 #include <stdexcept>
+#include <string>
+
+#include "primitives/tessellate.h"
 
 namespace csgrt {
 
@@ -48,6 +51,27 @@ std::string HalfSpace::ToString() const {
   s.precision(17);
   s << "halfspace{normal " << csgrt::ToString(normal_) << ", offset " << offset_ << "}";
   return s.str();
+}
+
+Tessellation HalfSpace::Tessellate(int, TessellationSide, const Bounds3& clip) const {
+  Tessellation out;
+  out.exact = true;
+  if (clip.Empty() || !clip.IsFinite())
+    throw std::invalid_argument("tessellate: a half-space needs a finite clip box");
+  out.mesh = ClippedBox(clip.lo, clip.hi, normal_, offset_);
+  if (out.mesh.triangles.size() < 4)
+    throw std::invalid_argument("tessellate: " + ToString() + " does not meet the clip box " +
+                                clip.ToString());
+  // The cut points are rounded: measure how far any vertex is from the plane (the mesh is
+  // convex, so its faces are no farther from the true polytope than its vertices).
+  // Box corners are exact; every other vertex is a cut point meant to lie on the plane.
+  const double nn = normal_.norm();
+  for (const Vec3& v : out.mesh.vertices) {
+    bool isCorner = true;
+    for (int i = 0; i < 3; ++i) isCorner &= v[i] == clip.lo[i] || v[i] == clip.hi[i];
+    if (!isCorner) out.deviation = std::max(out.deviation, std::abs(normal_.dot(v) - offset_) / nn);
+  }
+  return out;
 }
 
 }  // namespace csgrt

@@ -26,6 +26,9 @@ class HalfSpace final : public Primitive {
   double offset() const { return offset_; }
 
  private:
+  // Exact up to the measured rounding of the cut points: the polytope it cuts from `clip`.
+  Tessellation Tessellate(int level, TessellationSide side, const Bounds3& clip) const override;
+
   Vec3 normal_;
   double offset_;
   Bounds3 bounds_;

@@ -675,4 +675,11 @@ std::string Mesh::ToString() const {
          std::to_string(mesh_.triangles.size()) + " triangles}";
 }
 
+Tessellation Mesh::Tessellate(int, TessellationSide, const Bounds3&) const {
+  Tessellation out;
+  out.exact = true;
+  out.mesh = mesh_;
+  return out;
+}
+
 }  // namespace csgrt

@@ -80,6 +80,9 @@ class Mesh final : public Primitive {
   bool reoriented_ = false;
 
   static std::atomic<uint64_t> heapFallbacks_;
+
+  // Exact: the mesh itself.
+  Tessellation Tessellate(int level, TessellationSide side, const Bounds3& clip) const override;
 };
 
 }  // namespace csgrt

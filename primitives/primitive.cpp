@@ -1,5 +1,7 @@
 #include "primitives/primitive.h"
 
+#include <stdexcept>
+
 namespace csgrt {
 
 bool Primitive::Hit(const Ray& r, TRange range, double* t, uint32_t* face) const {
@@ -14,6 +16,10 @@ bool Primitive::Hit(const Ray& r, TRange range, double* t, uint32_t* face) const
       }
   }
   return false;
+}
+
+Tessellation Primitive::Tessellate(int, TessellationSide, const Bounds3&) const {
+  throw std::invalid_argument(std::string("tessellate: no tessellation for ") + Name());
 }
 
 }  // namespace csgrt

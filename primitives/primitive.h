@@ -1,6 +1,7 @@
-// The interface every primitive implements: bounds, spans within a t-range, point containment and
-// the outward normal at a boundary. All in the primitive's own object space; the CSG tree carries
-// rays in and normals out (csg/tree.h).
+// The interface every primitive implements: bounds, spans within a t-range, point containment,
+// the outward normal at a boundary, and a polyhedral version of itself for the CGAL reference.
+// All in the primitive's own object space; the CSG tree carries rays in and normals out
+// (csg/tree.h).
 #pragma once
 
 #include <cstdint>
@@ -8,8 +9,26 @@
 
 #include "csg/base/math.h"
 #include "csg/base/span.h"
+#include "primitives/polymesh.h"
 
 namespace csgrt {
+
+// Which side of a curved surface a tessellation lies on: kOnSurface puts the vertices on the
+// surface (for the convex sphere and cone that is also an inner mesh; a torus grid is neither);
+// kInner meshes enclose a subset of the solid, kOuter meshes a superset (both up to the rounding
+// of the vertex coordinates). Exact leaves ignore it.
+enum class TessellationSide { kOnSurface, kInner, kOuter };
+
+// A solid primitive as a closed, outward-oriented triangle mesh (primitives/tessellate.h).
+struct Tessellation {
+  PolyMesh mesh;
+  // Bound on the Hausdorff distance between the mesh surface and the primitive's surface, in
+  // object space, computed from the vertex coordinates actually produced (each primitive's
+  // Tessellate says how). For exact leaves it is 0 (box, mesh) or the measured rounding of the
+  // cut points (half-space).
+  double deviation = 0;
+  bool exact = false;  // box, mesh, half-space: the same at every level and side
+};
 
 class Primitive {
  public:
@@ -35,6 +54,15 @@ class Primitive {
   virtual bool Hit(const Ray& r, TRange range, double* t, uint32_t* face) const;
 
   virtual std::string ToString() const = 0;
+
+ protected:
+  // The primitive as a closed mesh at a level (the levels are in primitives/tessellate.h): each
+  // primitive's own, beside its spans. Called only by the free Tessellate, after it has checked
+  // the level and that the primitive is a solid. The default refuses (std::invalid_argument), so
+  // a new solid that has none fails `csgrt check` with its name rather than silently.
+  virtual Tessellation Tessellate(int level, TessellationSide side, const Bounds3& clip) const;
+  friend Tessellation Tessellate(const Primitive& p, int level, TessellationSide side,
+                                 const Bounds3& clip);
 };
 
 }  // namespace csgrt

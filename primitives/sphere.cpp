@@ -1,12 +1,32 @@
 #include "primitives/sphere.h"
 
+#include <algorithm>
+#include <array>
+#include <map>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace csgrt {
 
+namespace {
+
+// Distance of the plane of triangle t from c (positive when c is behind the outward normal).
+double PlaneDistance(const PolyMesh& m, const std::array<uint32_t, 3>& t, const Vec3& c) {
+  const Vec3& a = m.vertices[t[0]];
+  const Vec3 n = (m.vertices[t[1]] - a).cross(m.vertices[t[2]] - a).normalized();
+  return n.dot(a - c);
+}
+
+}  // namespace
+
 Sphere::Sphere(const Vec3& center, double radius) : center_(center), radius_(radius) {
-  if (!center.allFinite() || !std::isfinite(radius) || !(radius > 0))
+  if (!center.allFinite()) throw std::invalid_argument("sphere: the centre must be finite");
+  if (!std::isfinite(radius) || !(radius > 0))
     throw std::invalid_argument("sphere: radius must be positive and finite");
+  // Spans and the BVH work from the bounds: a ball whose bounds overflow has none to offer.
+  if (!Bounds().IsFinite())
+    throw std::invalid_argument("sphere: too large (its bounds overflow a double)");
 }
 
 Bounds3 Sphere::Bounds() const {
@@ -53,6 +73,73 @@ Vec3 Sphere::Normal(const Vec3& p, uint32_t) const { return p - center_; }
 
 std::string Sphere::ToString() const {
   return "sphere{center " + csgrt::ToString(center_) + ", radius " + std::to_string(radius_) + "}";
+}
+
+// Tessellation: an icosphere.
+//
+// Deviation: the mesh is convex and star-shaped about the centre c, so along every direction
+// from c the mesh lies between the nearest face plane and the farthest vertex. Hence
+//   h = max(R - min_f dist(c, plane_f), max_v |v - c| - R, R - min_v |v - c|)
+// bounds the distance both ways (mesh -> sphere and sphere -> mesh). The inner mesh has its
+// vertices on the sphere (so h = R - r_in up to rounding); the outer one is the inner one scaled
+// about c by R / r_in, which puts every face plane at distance >= R.
+Tessellation Sphere::Tessellate(int level, TessellationSide side, const Bounds3&) const {
+  const double phi = (1 + std::sqrt(5.0)) / 2;
+  PolyMesh unit;
+  unit.vertices = {{-1, phi, 0}, {1, phi, 0}, {-1, -phi, 0}, {1, -phi, 0},
+                   {0, -1, phi}, {0, 1, phi}, {0, -1, -phi}, {0, 1, -phi},
+                   {phi, 0, -1}, {phi, 0, 1}, {-phi, 0, -1}, {-phi, 0, 1}};
+  for (Vec3& v : unit.vertices) v.normalize();
+  unit.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int l = 0; l < level; ++l) {
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
+    auto midpoint = [&](uint32_t a, uint32_t b) {
+      const auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      unit.vertices.push_back((unit.vertices[a] + unit.vertices[b]).normalized());
+      const uint32_t i = uint32_t(unit.vertices.size() - 1);
+      mid.emplace(key, i);
+      return i;
+    };
+    std::vector<std::array<uint32_t, 3>> next;
+    next.reserve(unit.triangles.size() * 4);
+    for (const std::array<uint32_t, 3>& t : unit.triangles) {
+      const uint32_t ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]),
+                     ca = midpoint(t[2], t[0]);
+      next.push_back({t[0], ab, ca});
+      next.push_back({t[1], bc, ab});
+      next.push_back({t[2], ca, bc});
+      next.push_back({ab, bc, ca});
+    }
+    unit.triangles = std::move(next);
+  }
+  const Vec3& c = center_;
+  const double R = radius_;
+  Tessellation out;
+  out.mesh.triangles = unit.triangles;
+  out.mesh.vertices.reserve(unit.vertices.size());
+  for (const Vec3& u : unit.vertices) out.mesh.vertices.push_back(c + R * u);
+  if (side == TessellationSide::kOuter) {
+    double rIn = kInf;
+    for (const std::array<uint32_t, 3>& t : out.mesh.triangles)
+      rIn = std::min(rIn, PlaneDistance(out.mesh, t, c));
+    const double scale = R / rIn;
+    for (size_t i = 0; i < unit.vertices.size(); ++i)
+      out.mesh.vertices[i] = c + (R * scale) * unit.vertices[i];
+  }
+  double minPlane = kInf, minVertex = kInf, maxVertex = 0;
+  for (const std::array<uint32_t, 3>& t : out.mesh.triangles)
+    minPlane = std::min(minPlane, PlaneDistance(out.mesh, t, c));
+  for (const Vec3& v : out.mesh.vertices) {
+    minVertex = std::min(minVertex, (v - c).norm());
+    maxVertex = std::max(maxVertex, (v - c).norm());
+  }
+  out.deviation = std::max({R - minPlane, maxVertex - R, R - minVertex, 0.0});
+  return out;
 }
 
 }  // namespace csgrt

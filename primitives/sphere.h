@@ -24,6 +24,9 @@ class Sphere final : public Primitive {
   double radius() const { return radius_; }
 
  private:
+  // An icosphere (sphere.cpp bounds its deviation).
+  Tessellation Tessellate(int level, TessellationSide side, const Bounds3& clip) const override;
+
   Vec3 center_;
   double radius_;
 };

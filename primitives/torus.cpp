@@ -2,22 +2,28 @@
 
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "primitives/local_frame.h"
 #include "primitives/polynomial.h"
+#include "primitives/tessellate.h"
 
 namespace csgrt {
 
 Torus::Torus(const Vec3& center, const Vec3& axis, double major, double minor)
     : center_(center), major_(major), minor_(minor) {
   if (!center.allFinite()) throw std::invalid_argument("torus: the centre must be finite");
-  const double len = axis.norm();
-  if (!axis.allFinite() || !(len > 0) || !std::isfinite(len))
+  if (!axis.allFinite() || axis.cwiseAbs().maxCoeff() == 0)
     throw std::invalid_argument("torus: the axis must be finite and non-zero");
+  // Scaled by its largest component first, so a huge or tiny axis does not over- or underflow.
+  const Vec3 scaled = axis / axis.cwiseAbs().maxCoeff();
   if (!std::isfinite(major) || !std::isfinite(minor) || !(major > 0) || !(minor > 0))
     throw std::invalid_argument("torus: the major and minor radii must be positive and finite");
-  axis_ = axis / len;
+  axis_ = scaled.normalized();
   ratio_ = minor / major;
+  // The roots are found in units of the major radius: the tube must be expressible in them.
+  if (!std::isfinite(ratio_) || !(ratio_ > 0) || !std::isfinite(major + minor))
+    throw std::invalid_argument("torus: the minor to major radius ratio overflows a double");
   frame_ = LocalFrameFromAxis(axis_);
   Bounds3 b;
   for (int i = 0; i < 3; ++i) {
@@ -26,6 +32,8 @@ Torus::Torus(const Vec3& center, const Vec3& axis, double major, double minor)
     b.hi[i] = center[i] + e;
   }
   bounds_ = Padded(b, 4);
+  if (!bounds_.IsFinite())
+    throw std::invalid_argument("torus: too large (its bounds overflow a double)");
 }
 
 double Torus::Distance(const Vec3& p) const {
@@ -154,6 +162,68 @@ std::string Torus::ToString() const {
   s << "torus{center " << csgrt::ToString(center_) << ", axis " << csgrt::ToString(axis_)
     << ", major " << major_ << ", minor " << minor_ << "}";
   return s.str();
+}
+
+// Tessellation: an n x m grid.
+//
+// Vertex (i, j) sits at angle 2 pi i / n around the axis and 2 pi j / m around the tube, on a
+// cross-section polygon of radius r' about the tube's centre circle, at distance rho from the
+// axis. Chords around the axis cut inwards by at most delta = (R + r)(1 - cos(pi / n)) (the
+// largest rho times the sagitta factor), chords around the tube by r'(1 - cos(pi / m)).
+//   kOnSurface: r' = r (vertices on the torus; the mesh is neither inside nor outside).
+//   kInner: r' = r - delta, so the around-axis chords cannot leave the tube (robustness.md B.5).
+//   kOuter: the polygon circumscribes the disc of radius r + delta (vertex radius
+//           (r + delta) / cos(pi / m)) and rho is stretched by 1 / cos(pi / n).
+// Deviation: every facet point is within the two chord sagittas of the facet's vertices' swept
+// cross-sections, and the torus distance |hypot(rho - R, z) - r| is 1-Lipschitz, so
+//   h = max_v |dist(v)| + rho_max (1 - cos(pi / n)) + r' (1 - cos(pi / m)),
+// with dist(v) and rho_max computed from the produced vertices.
+Tessellation Torus::Tessellate(int level, TessellationSide side, const Bounds3&) const {
+  const int n = 8 << level, m = 4 << level;
+  const double R = major_, r = minor_;
+  const double delta = (R + r) * (1 - std::cos(kPi / n));
+  double tube = r, rhoScale = 1;
+  if (side == TessellationSide::kInner) {
+    tube = r - delta;
+    if (!(tube > 0))
+      throw std::invalid_argument("tessellate: " + ToString() + " is too thin for an inner" +
+                                  " tessellation at level " + std::to_string(level));
+  } else if (side == TessellationSide::kOuter) {
+    tube = (r + delta) / std::cos(kPi / m);
+    rhoScale = 1 / std::cos(kPi / n);
+  }
+  const Vec3 w = axis_;
+  const Mat3 frame = LocalFrameFromAxis(w);
+  const Vec3 u = frame.row(0), v = frame.row(1);
+  Tessellation out;
+  PolyMesh& mesh = out.mesh;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * kPi * i / n;
+    const Vec3 radial = std::cos(a) * u + std::sin(a) * v;
+    for (int j = 0; j < m; ++j) {
+      const double b = 2 * kPi * j / m;
+      const double rho = (R + tube * std::cos(b)) * rhoScale;
+      mesh.vertices.push_back(center_ + rho * radial + (tube * std::sin(b)) * w);
+    }
+  }
+  auto at = [&](int i, int j) { return uint32_t((i % n) * m + (j % m)); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      // Outward: around the axis (u -> v) then around the tube (radial -> w).
+      mesh.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  double vertexDistance = 0, rhoMax = 0;
+  for (const Vec3& p : mesh.vertices) {
+    const Vec3 q = p - center_;
+    const double z = q.dot(w);
+    const double rho = (q - z * w).norm();
+    rhoMax = std::max(rhoMax, rho);
+    vertexDistance = std::max(vertexDistance, std::abs(std::hypot(rho - R, z) - r));
+  }
+  out.deviation =
+      vertexDistance + rhoMax * (1 - std::cos(kPi / n)) + tube * (1 - std::cos(kPi / m));
+  return out;
 }
 
 }  // namespace csgrt

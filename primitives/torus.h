@@ -44,6 +44,9 @@ class Torus final : public Primitive {
   double minor() const { return minor_; }
 
  private:
+  // An n x m grid (torus.cpp bounds its deviation).
+  Tessellation Tessellate(int level, TessellationSide side, const Bounds3& clip) const override;
+
   // The ray in the local frame, in units of R, from its closest approach to the centre:
   // p(u) = s + u dn with |dn| = 1, and t = (shift + u) * tPerU.
   struct LocalRay {

@@ -18,7 +18,9 @@ Triangle::Triangle(const Vec3& a, const Vec3& b, const Vec3& c) : a_(a), b_(b), 
   if (!a.allFinite() || !b.allFinite() || !c.allFinite())
     throw std::invalid_argument("triangle: vertices must be finite");
   normal_ = (b - a).cross(c - a);
-  if (normal_.squaredNorm() == 0 || !normal_.allFinite())
+  if (!normal_.allFinite())
+    throw std::invalid_argument("triangle: too large (its normal overflows a double)");
+  if (normal_.squaredNorm() == 0)
     throw std::invalid_argument("triangle: the vertices are collinear (zero area)");
 }
 

@@ -15,6 +15,7 @@
 #include "primitives/sphere.h"
 #include "primitives/tessellate.h"
 #include "primitives/torus.h"
+#include "primitives/triangle.h"
 
 namespace csgrt {
 namespace {
@@ -154,6 +155,67 @@ TEST(Tessellate, DeviationBoundsTheMeasuredDistanceAndFallsPerLevel) {
       }
     }
   }
+}
+
+// A solid that answers spans but has no tessellation of its own: the base class's refusal.
+class UntessellatedBall final : public Primitive {
+ public:
+  const char* Name() const override { return "untessellated-ball"; }
+  Bounds3 Bounds() const override { return inner_.Bounds(); }
+  void Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) const override {
+    inner_.Spans(r, range, leaf, out);
+  }
+  bool Contains(const Vec3& p) const override { return inner_.Contains(p); }
+  Vec3 Normal(const Vec3& p, uint32_t face) const override { return inner_.Normal(p, face); }
+  std::string ToString() const override { return "untessellated-ball"; }
+
+ private:
+  Sphere inner_{Vec3(0, 0, 0), 1};
+};
+
+std::string Refusal(const Primitive& p, int level) {
+  try {
+    Tessellate(p, level, TessellationSide::kOnSurface, Bounds3(Vec3(-2, -2, -2), Vec3(2, 2, 2)));
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Tessellate, TheEntryPointChecksThenAsksThePrimitive) {
+  const Sphere ball(Vec3(0, 0, 0), 1);
+  EXPECT_EQ(Refusal(ball, -1), "tessellate: level -1 is outside [0, 8]");
+  EXPECT_EQ(Refusal(ball, kMaxTessellationLevel + 1), "tessellate: level 9 is outside [0, 8]");
+  EXPECT_EQ(Refusal(Triangle(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)), 0),
+            "tessellate: triangle is not a solid");
+  EXPECT_EQ(Refusal(UntessellatedBall(), 0), "tessellate: no tessellation for untessellated-ball");
+  // Each primitive's own override answers, with the sizes tessellate.h promises per level.
+  const Bounds3 clip(Vec3(-2, -2, -2), Vec3(2, 2, 2));
+  const auto on = TessellationSide::kOnSurface;
+  EXPECT_EQ(Tessellate(ball, 2, on, clip).mesh.triangles.size(), 20u * 16);
+  // A cylinder is a cone: n = 8 * 2^L sides, each a side quad and two cap triangles.
+  const Cylinder cyl(Vec3(0, 0, 0), Vec3(0, 0, 1), 0.5);
+  EXPECT_EQ(Tessellate(cyl, 1, on, clip).mesh.triangles.size(), 4u * 16);
+  // A cone with an apex has no cap there, and one side triangle per side.
+  EXPECT_EQ(
+      Tessellate(Cone(Vec3(0, 0, 0), Vec3(0, 0, 1), 0.5, 0), 0, on, clip).mesh.triangles.size(),
+      2u * 8);
+  const Torus torus(Vec3(0, 0, 0), Vec3(0, 0, 1), 1, 0.25);
+  EXPECT_EQ(Tessellate(torus, 1, on, clip).mesh.triangles.size(), 2u * 16 * 8);
+  // Exact leaves do not depend on the level or the side.
+  const Box box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Tessellation b0 = Tessellate(box, 0, on, clip);
+  const Tessellation b5 = Tessellate(box, 5, TessellationSide::kOuter, clip);
+  EXPECT_TRUE(b5.exact);
+  EXPECT_EQ(b0.mesh.vertices, b5.mesh.vertices);
+  EXPECT_EQ(b0.mesh.triangles, b5.mesh.triangles);
+  const Mesh mesh(b0.mesh);
+  const Tessellation m = Tessellate(mesh, 3, TessellationSide::kInner, clip);
+  EXPECT_TRUE(m.exact);
+  EXPECT_EQ(m.deviation, 0);
+  EXPECT_EQ(m.mesh.triangles, mesh.polymesh().triangles);
+  // A half-space needs a finite clip box.
+  EXPECT_THROW(Tessellate(HalfSpace(Vec3(0, 0, 1), 0), 0, on, Bounds3()), std::invalid_argument);
 }
 
 }  // namespace
