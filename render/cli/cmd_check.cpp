@@ -1,4 +1,5 @@
-// csgrt check SCENE [--rays N] [--seed S] [--levels L1,L2,...] [--csv FILE]: csgrt's spans
+// csgrt check SCENE [--rays N] [--seed S] [--levels L1,L2,...] [--csv FILE] [--format F]
+// [--facets exact|openscad] [--limit NAME=VALUE]: csgrt's spans
 // against CGAL Nef booleans over the same polyhedral leaves, and the error of each answer
 // against its run time (csg/reference/check.h says what every column means).
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "csg/base/input_error.h"
 #include "csg/reference/check.h"
 #include "render/cli/cli.h"
+#include "render/cli/scene_options.h"
 #include "render/readers/scene_load.h"
 
 namespace csgrt::cli {
@@ -33,7 +35,7 @@ Command AddCheckCommand(CLI::App& app) {
   struct Args {
     std::string scene;
     std::string csv = "check.csv";
-    std::string format = "auto";
+    SceneOptions sceneOptions;  // --format, --facets, --limit
     reference::CheckOptions check;
     bool noPlot = false;
   };
@@ -55,15 +57,14 @@ Command AddCheckCommand(CLI::App& app) {
           ->delimiter(',')
           ->check(CLI::Range(0, kMaxTessellationLevel));
   sub->add_option("--csv", args->csv, "CSV output (default check.csv); the PNG goes beside it");
-  sub->add_option("--format", args->format, "scene format: " + SupportedSceneFormats());
+  AddSceneOptions(sub, &args->sceneOptions);
   sub->add_flag("--no-plot", args->noPlot, "do not draw the PNG");
   sub->add_flag("!--no-bracket", args->check.bracket,
                 "skip the inner/outer bracket check of the analytic spans");
   return {sub, [args, levels] {
             args->check.levelsGiven = levels->count() > 0;
-            LoadOptions options;
-            options.format = args->format;
-            const Scene scene = LoadScene(args->scene, options);
+            const Scene scene = LoadScene(args->scene, ToLoadOptions(args->sceneOptions));
+            WarnAboutUnreadSceneOptions(args->sceneOptions, scene, stderr);
             if (!scene.root) throw InputError(args->scene, 0, 0, "the scene has no solid to check");
             const reference::CheckReport report =
                 reference::RunCheck(*scene.root, args->check, &std::cerr);

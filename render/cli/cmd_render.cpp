@@ -10,7 +10,7 @@
 #include "render/camera.h"
 #include "render/cli/cli.h"
 #include "render/cli/progress.h"
-#include "render/cli/scene_limits_option.h"
+#include "render/cli/scene_options.h"
 #include "render/image/image_io.h"
 #include "render/image/image_module.h"
 #include "render/image/image_writer_process.h"
@@ -33,15 +33,13 @@ struct RenderCommandOptions {
   int samples = 0;                 // 0: the scene's
   int threads = 0;                 // 0: the machine's cores
   bool noShadows = false;
-  // Readers' options and OpenSCAD's camera conventions (render/readers/openscad_camera.h).
-  std::string format = "auto";
-  std::string facets = "exact";
+  SceneOptions sceneOptions;  // --format, --facets, --limit
+  // OpenSCAD's camera conventions (render/readers/openscad_camera.h).
   std::string camera;      // --camera: 6 numbers (eye, centre) or 7 (gimbal)
   std::string projection;  // --projection: o or p
   bool viewall = false, autocenter = false;
   bool shadeBack = false;  // MIT 6.837 scenes: shade back faces (-shade_back)
   bool stats = false;
-  std::vector<std::string> limits;  // --limit NAME=VALUE
 };
 
 // SIGINT/SIGTERM: the first one asks the render to stop (the command then removes its temporary
@@ -164,8 +162,7 @@ int Run(const RenderCommandOptions& o) {
                  o.mode.c_str());
     return 2;
   }
-  LoadOptions loadOptions;
-  for (const std::string& a : o.limits) SetSceneLimit(a, &loadOptions.limits);
+  const LoadOptions loadOptions = ToLoadOptions(o.sceneOptions);
   const SceneLimits& limits = loadOptions.limits;
   if (!o.imgsize.empty()) {
     const int64_t w = o.imgsize[0], h = o.imgsize[1];
@@ -206,10 +203,8 @@ int Run(const RenderCommandOptions& o) {
   if (!writer.Start()) PreloadImageModule();
 
   const auto t0 = Clock::now();
-  LoadOptions readerOptions = loadOptions;
-  readerOptions.format = o.format;
-  readerOptions.facets = o.facets;
-  Scene scene = LoadScene(o.scene, readerOptions);
+  Scene scene = LoadScene(o.scene, loadOptions);
+  WarnAboutUnreadSceneOptions(o.sceneOptions, scene, stderr);
   const auto t1 = Clock::now();
   const CsgTree tree = CompileSceneTree(scene);
   const auto t2 = Clock::now();
@@ -291,13 +286,7 @@ Command AddRenderCommand(CLI::App& app) {
       ->expected(2);
   sub->add_option("--samples", opts->samples,
                   "Samples per pixel, stratified (default: the scene's; rounded up to a grid)");
-  sub->add_option("--format", opts->format, "Scene format: " + SupportedSceneFormats())
-      ->capture_default_str();
-  sub->add_option("--facets", opts->facets,
-                  "OpenSCAD inputs: exact (true spheres and cylinders) or openscad (tessellated "
-                  "as OpenSCAD 2021 does)")
-      ->check(CLI::IsMember({"exact", "openscad"}))
-      ->capture_default_str();
+  AddSceneOptions(sub, &opts->sceneOptions);
   sub->add_option("--camera", opts->camera,
                   "OpenSCAD's camera: eyex,eyey,eyez,centerx,centery,centerz or "
                   "translatex,y,z,rotx,y,z,dist (degrees); +Z up, 22.5 degree field of view");
@@ -307,11 +296,10 @@ Command AddRenderCommand(CLI::App& app) {
                 "Look at the centre of the model's bounds (OpenSCAD)");
   sub->add_flag("--shade-back", opts->shadeBack,
                 "Shade back faces (MIT 6.837 scenes show them black without it)");
-  sub->add_option("--threads", opts->threads, "Threads (default: all cores)")
+  sub->add_option("--threads", opts->threads,
+                  "Threads (default: all cores); the image is the same for any count")
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--no-shadows", opts->noShadows, "Do not cast shadow rays");
-  sub->add_option("--limit", opts->limits,
-                  "Change an input limit, NAME=VALUE (repeatable): " + SceneLimitNames());
   sub->add_flag("--stats", opts->stats,
                 "Print rays cast, work per ray, what compilation left out and time per phase");
   return {sub, [opts] { return Run(*opts); }};

@@ -3,13 +3,14 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "csg/base/input_error.h"
 #include "render/cli/cli.h"
-#include "render/cli/scene_limits_option.h"
+#include "render/cli/scene_options.h"
 #include "render/readers/scene_load.h"
 #include "render/readers/spans_protocol.h"
 
@@ -20,9 +21,7 @@ Command AddSpansCommand(CLI::App& app) {
     std::string scene;
     double tmin = 0;
     double tmax = std::numeric_limits<double>::infinity();
-    std::string format = "auto";
-    std::string facets = "exact";
-    std::vector<std::string> limits;  // --limit NAME=VALUE
+    SceneOptions sceneOptions;  // --format, --facets, --limit
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -34,23 +33,14 @@ Command AddSpansCommand(CLI::App& app) {
   sub->add_option("--tmin", args->tmin,
                   "start of the t-window (default 0; write --tmin=-inf for the whole line)");
   sub->add_option("--tmax", args->tmax, "end of the t-window (default inf)");
-  sub->add_option("--format", args->format, "scene format: " + SupportedSceneFormats());
-  sub->add_option("--facets", args->facets,
-                  "OpenSCAD inputs: exact (true spheres and cylinders) or openscad (tessellated "
-                  "as OpenSCAD does, to compare with its exported mesh)")
-      ->check(CLI::IsMember({"exact", "openscad"}));
-  sub->add_option("--limit", args->limits,
-                  "Change an input limit, NAME=VALUE (repeatable): " + SceneLimitNames());
+  AddSceneOptions(sub, &args->sceneOptions);
   return {sub, [args] {
             if (std::isnan(args->tmin) || std::isnan(args->tmax) || !(args->tmin <= args->tmax))
               throw InputError("<command line>", 0, 0,
                                "--tmin must not exceed --tmax (got " + std::to_string(args->tmin) +
                                    ", " + std::to_string(args->tmax) + ")");
-            LoadOptions options;
-            options.format = args->format;
-            options.facets = args->facets;
-            for (const std::string& a : args->limits) SetSceneLimit(a, &options.limits);
-            const Scene scene = LoadScene(args->scene, options);
+            const Scene scene = LoadScene(args->scene, ToLoadOptions(args->sceneOptions));
+            WarnAboutUnreadSceneOptions(args->sceneOptions, scene, stderr);
             const CsgTree tree = CompileSceneTree(scene);
             SpansProtocol protocol(tree, TRange{args->tmin, args->tmax}, "<stdin>");
             protocol.Run(STDIN_FILENO, STDOUT_FILENO);

@@ -9,10 +9,6 @@
 #include "render/cli/cli.h"
 #include "render/cli/mit6837_args.h"
 
-#ifndef CSGRT_VERSION
-#define CSGRT_VERSION "unknown"
-#endif
-
 namespace {
 
 int RunCommand(int argc, char** argv) {
@@ -25,7 +21,7 @@ int RunCommand(int argc, char** argv) {
   std::vector<cli::Command> commands;
   commands.push_back(cli::AddRenderCommand(app));
   commands.push_back(cli::AddSpansCommand(app));
-#ifdef CSGRT_HAVE_REFERENCE
+#ifdef CSGRT_HAVE_REFERENCE  // `check` needs the CGAL reference, which a build may leave out
   commands.push_back(cli::AddCheckCommand(app));
 #endif
   commands.push_back(cli::AddStabilityCommand(app));
@@ -57,12 +53,16 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   if (!csgrt::IsMitCommandLine(args)) return RunCommand(argc, argv);
   std::vector<std::vector<std::string>> runs;
+  std::vector<std::string> warnings;
   try {
-    runs = csgrt::TranslateMitCommandLine(args);
+    runs = csgrt::TranslateMitCommandLine(args, &warnings);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "csgrt: %s\n", e.what());
     return 2;
   }
+  // Once per command line, not once per image it stands for.
+  for (const std::string& w : warnings)
+    std::fprintf(stderr, "csgrt: <command line>: warning: %s\n", w.c_str());
   for (std::vector<std::string>& run : runs) {
     std::vector<char*> v{argv[0]};
     for (std::string& a : run) v.push_back(a.data());

@@ -1,5 +1,6 @@
 #include "render/cli/mit6837_args.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace csgrt {
@@ -19,10 +20,16 @@ bool IsMitCommandLine(const std::vector<std::string>& args) {
   return false;
 }
 
-std::vector<std::vector<std::string>> TranslateMitCommandLine(
-    const std::vector<std::string>& args) {
+std::vector<std::vector<std::string>> TranslateMitCommandLine(const std::vector<std::string>& args,
+                                                              std::vector<std::string>* warnings) {
   std::string input, output, depthOut, normalsOut, width, height, near, far;
   bool shadeBack = false, shadows = false, stats = false;
+  std::vector<std::string> unrendered;  // flags named in warnings already
+  auto warn = [&](const std::string& flag, const std::string& message) {
+    if (std::find(unrendered.begin(), unrendered.end(), flag) != unrendered.end()) return;
+    unrendered.push_back(flag);
+    if (warnings) warnings->push_back(message);
+  };
   size_t i = 0;
   auto value = [&](const std::string& flag) -> std::string {
     if (i + 1 >= args.size()) throw std::invalid_argument(flag + " needs a value");
@@ -49,13 +56,23 @@ std::vector<std::vector<std::string>> TranslateMitCommandLine(
       shadows = true;
     } else if (a == "-stats") {
       stats = true;
-    } else if (a == "-bounces" || a == "-weight") {
-      value(a);  // reflections and refraction: not rendered
+    } else if (a == "-bounces") {
+      warn(a, "-bounces " + value(a) +
+                  " is not rendered yet (reflection and refraction are not implemented); the "
+                  "image has no secondary rays");
+    } else if (a == "-weight") {
+      warn(a, "-weight " + value(a) +
+                  " is not rendered yet (it cuts off secondary rays, which are not implemented); "
+                  "the image is the same without it");
+    } else if (a == "-gui") {
+      warn(a,
+           "-gui is not supported (csgrt has no OpenGL preview window); the images are written "
+           "as without it");
     } else if (a == "-tessellation") {
       value(a);
-      value(a);  // the OpenGL preview's
-    } else if (a == "-gui" || a == "-gouraud") {
-      // the OpenGL preview's
+      value(a);  // the OpenGL preview's sphere tessellation: no effect on a ray-traced image
+    } else if (a == "-gouraud") {
+      // the OpenGL preview's shading: no effect on a ray-traced image
     } else {
       throw std::invalid_argument("unknown MIT 6.837 flag \"" + a +
                                   "\" (csgrt accepts -input F -size W H -output F -depth NEAR "

@@ -5,8 +5,14 @@
 //
 // Each of -output, -depth and -normals names an image; each becomes one `csgrt render` run
 // (colour; distance with the ramp NEAR..FAR, near white; normals as |n|). As in the course,
-// shadows are cast only with -shadows. Flags for features csgrt does not have (-bounces,
-// -weight, -gui, -tessellation, -gouraud) are accepted and ignored.
+// shadows are cast only with -shadows. The course's other flags are accepted so its command
+// lines keep working, and none is dropped without a word:
+//   -bounces N, -weight W  recursive rays (reflection, refraction) and their cut-off: not
+//                          rendered yet, so each gives a warning; the image has primary and
+//                          shadow rays only.
+//   -gui                   the course's OpenGL preview window: csgrt has none, so it warns.
+//   -tessellation T P, -gouraud   options of that preview's OpenGL drawing of spheres: they cannot
+//                          change a ray-traced image, so they are read and change nothing.
 #pragma once
 
 #include <string>
@@ -19,7 +25,10 @@ bool IsMitCommandLine(const std::vector<std::string>& args);
 
 // The `csgrt render ...` argument lists (without the program name) the course's flags stand
 // for, in the order -output, -depth, -normals. Throws std::invalid_argument with a usage
-// message for unknown flags, missing values or no -input / no image.
-std::vector<std::vector<std::string>> TranslateMitCommandLine(const std::vector<std::string>& args);
+// message for unknown flags, missing values or no -input / no image. When warnings is given, it
+// gets one message per flag that is accepted but not rendered (once however often it is given),
+// without the "warning: " prefix.
+std::vector<std::vector<std::string>> TranslateMitCommandLine(
+    const std::vector<std::string>& args, std::vector<std::string>* warnings = nullptr);
 
 }  // namespace csgrt

@@ -1,9 +1,10 @@
-#include "render/cli/scene_limits_option.h"
+#include "render/cli/scene_options.h"
 
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
+#include <string>
 
 #include "csg/base/input_error.h"
 
@@ -30,12 +31,49 @@ const LimitField kFields[] = {
     {"maxSamples", kIntMax,
      [](SceneLimits* l, uint64_t v) { l->maxSamples = static_cast<int>(v); }},
     {"maxDepth", kInt64Max, [](SceneLimits* l, uint64_t v) { l->maxDepth = v; }},
+    {"maxJsonValues", kInt64Max, [](SceneLimits* l, uint64_t v) { l->maxJsonValues = v; }},
     {"maxNodes", kInt64Max, [](SceneLimits* l, uint64_t v) { l->maxNodes = v; }},
     {"maxMeshVertices", kInt64Max, [](SceneLimits* l, uint64_t v) { l->maxMeshVertices = v; }},
     {"maxMeshTriangles", kInt64Max, [](SceneLimits* l, uint64_t v) { l->maxMeshTriangles = v; }},
 };
 
 }  // namespace
+
+void AddSceneOptions(CLI::App* command, SceneOptions* options) {
+  command->add_option("--format", options->format, "Scene format: " + SupportedSceneFormats())
+      ->capture_default_str();
+  command
+      ->add_option("--facets", options->facets,
+                   "OpenSCAD inputs: exact (true spheres and cylinders) or openscad (tessellated "
+                   "as OpenSCAD 2021 does, to compare with its exported mesh); other formats have "
+                   "no facets to choose")
+      ->check(CLI::IsMember({"exact", "openscad"}))
+      ->capture_default_str();
+  command->add_option("--limit", options->limits,
+                      "Change an input limit, NAME=VALUE (repeatable): " + SceneLimitNames());
+}
+
+LoadOptions ToLoadOptions(const SceneOptions& options) {
+  LoadOptions load;
+  load.format = options.format;
+  load.facets = options.facets;
+  for (const std::string& a : options.limits) SetSceneLimit(a, &load.limits);
+  return load;
+}
+
+int WarnAboutUnreadSceneOptions(const SceneOptions& options, const Scene& scene, std::FILE* err) {
+  int warnings = 0;
+  // "exact" is what every other format's shapes are anyway; only the tessellated choice would
+  // have changed the answer.
+  if (options.facets != "exact" && scene.format != "openscad") {
+    std::fprintf(err,
+                 "csgrt: <command line>: warning: --facets=%s applies to OpenSCAD scenes (.csg, "
+                 ".scad) only; %s (%s) is read with its exact shapes\n",
+                 options.facets.c_str(), scene.path.c_str(), scene.format.c_str());
+    ++warnings;
+  }
+  return warnings;
+}
 
 std::string SceneLimitNames() {
   std::string s;

@@ -1,13 +1,36 @@
-// The command line's --limit NAME=VALUE: raises or lowers one of SceneLimits
-// (render/readers/scene_load.h) for a run, e.g. `csgrt render big.json -o big.png --limit
+// The options of every subcommand that reads a scene (render, spans, check): --format, --facets
+// and --limit NAME=VALUE, registered by one function and turned into the readers' LoadOptions by
+// another, so the commands cannot drift apart. E.g. `csgrt render big.json -o big.png --limit
 // maxNodes=1e7`.
 #pragma once
 
+#include <CLI/CLI.hpp>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include "render/readers/scene_load.h"
+#include "render/scene.h"
 
 namespace csgrt {
+
+struct SceneOptions {
+  std::string format = "auto";
+  std::string facets = "exact";
+  std::vector<std::string> limits;  // NAME=VALUE, in the order given
+};
+
+// Registers --format, --facets and --limit on a subcommand, writing into *options (which must
+// outlive the parse).
+void AddSceneOptions(CLI::App* command, SceneOptions* options);
+
+// The readers' options. Throws InputError("<command line>", ...) for a bad --limit.
+LoadOptions ToLoadOptions(const SceneOptions& options);
+
+// Says once on err, as a `<command line>: warning:`, when an option was given that the scene's
+// reader does not read (today --facets=openscad on a scene that is not OpenSCAD), so nothing
+// given is dropped without a word. Returns how many warnings it printed.
+int WarnAboutUnreadSceneOptions(const SceneOptions& options, const Scene& scene, std::FILE* err);
 
 // Applies one "name=value" to limits. Throws InputError("<command line>", ...) naming the
 // accepted names for an unknown name, and for a value that is not a positive whole number in

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "csg/base/input_error.h"
-#include "render/cli/scene_limits_option.h"
+#include "render/cli/scene_options.h"
 #include "render/readers/mesh_io.h"
 #include "render/readers/scene_load.h"
 

@@ -14,9 +14,13 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <set>
+#include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "golden/test_scenes.h"
 #include "render/image/image_io.h"
@@ -600,6 +604,260 @@ TEST(RenderCommand, SigintStopsTheRenderAndKeepsTheEarlierOutput) {
   std::ifstream f(d / "out.png");
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), "earlier output");
   EXPECT_EQ(Names(d), (std::vector<std::string>{"out.png", "s.json"}));
+}
+
+// ------------------------------------------------------------------------------------------------
+// Every flag changes the output, or says (help text or a warning) why it cannot.
+// ------------------------------------------------------------------------------------------------
+
+struct Captured {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+// Runs csgrt with stdout and stderr captured (in files of io, a folder of their own).
+Captured RunCapturing(const std::vector<std::string>& args, const fs::path& io) {
+  const fs::path out = io / "stdout.txt", err = io / "stderr.txt";
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(kCsgrt.c_str()));
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  posix_spawn(&pid, kCsgrt.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  Captured c;
+  c.status = Wait(pid);
+  c.out = Slurp(out);
+  c.err = Slurp(err);
+  return c;
+}
+
+size_t Count(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// A sphere resting on a slab, lit from the side: shadows, silhouettes and a floor.
+const char* kFloorScene = R"({
+  "camera": { "type": "perspective", "eye": [0, 1, 6], "look_at": [0, 0, 0], "up": [0, 1, 0],
+              "fov": 40 },
+  "image": { "width": 32, "height": 24 },
+  "lights": [ { "point": { "position": [3, 4, 2], "intensity": [30, 30, 30] } } ],
+  "scene": { "union": [ { "sphere": { "center": [0, 0.5, 0], "radius": 1 } },
+                        { "box": { "min": [-3, -1, -3], "max": [3, -0.5, 3] } } ] }
+})";
+
+// The same ball as an OpenSCAD model: --facets decides whether it is round.
+const char* kCsgBall = "sphere($fn = 6, $fa = 12, $fs = 2, r = 1);\n";
+
+// A triangle whose front faces away from the camera (its vertices run clockwise seen from +z).
+const char* kMitBackFace = R"(OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 5 }
+Lights { numLights 1 DirectionalLight { direction 0 0 -1 color 1 1 1 } }
+Background { color 0 0 0 ambientLight 0.2 0.2 0.2 }
+Materials { numMaterials 1 Material { diffuseColor 1 1 1 } }
+Group { numObjects 1 MaterialIndex 0 Triangle { vertex0 -2 -2 0 vertex1 -2 2 0 vertex2 2 -2 0 } }
+)";
+
+TEST(RenderCommand, EveryFlagChangesTheImageOrSaysWhyNot) {
+  const fs::path d = CliDir("flags"), io = CliDir("flags_io");
+  WriteText(d / "s.json", kFloorScene);
+  WriteText(d / "ball.csg", kCsgBall);
+  WriteText(d / "back.txt", kMitBackFace);
+  WriteText(d / "json_named.csg", kFloorScene);
+  const std::string scene = (d / "s.json").string();
+  int n = 0;
+  // Renders with extra flags; the image's bytes, or "" when csgrt failed.
+  auto render = [&](const std::string& file, std::vector<std::string> extra,
+                    Captured* captured = nullptr) {
+    const std::string out = (d / ("r" + std::to_string(n++) + ".png")).string();
+    std::vector<std::string> args = {"render", file, "-o", out};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Captured c = RunCapturing(args, io);
+    if (captured) *captured = c;
+    EXPECT_EQ(c.err.find("warning"), captured ? c.err.find("warning") : std::string::npos)
+        << "an unexpected warning: " << c.err;
+    return c.status == 0 ? Slurp(out) : std::string();
+  };
+  const std::string base = render(scene, {});
+  ASSERT_FALSE(base.empty());
+  // Flags that change the image.
+  for (const std::vector<std::string>& flags :
+       std::vector<std::vector<std::string>>{{"--no-shadows"},
+                                             {"--samples", "4"},
+                                             {"--imgsize=16,12"},
+                                             {"--mode", "normal"},
+                                             {"--mode", "id"},
+                                             {"--camera", "0,0,8,0,0,0"},
+                                             {"--projection", "o"},
+                                             {"--viewall"},
+                                             {"--autocenter"}}) {
+    const std::string img = render(scene, flags);
+    EXPECT_FALSE(img.empty()) << flags[0];
+    EXPECT_NE(img, base) << flags[0] << " changed nothing";
+  }
+  const std::string distance = render(scene, {"--mode", "distance"});
+  EXPECT_NE(render(scene, {"--mode", "distance", "--depth-range", "4,7"}), distance);
+  // Flags documented as unable to change the image: the thread count (help: the image is the
+  // same for any count) and --stats (it adds a report on stderr).
+  EXPECT_EQ(render(scene, {"--threads", "1"}), base);
+  EXPECT_EQ(render(scene, {"--threads", "2"}), base);
+  Captured stats;
+  EXPECT_EQ(render(scene, {"--stats"}, &stats), base);
+  EXPECT_NE(stats.err.find("rays         "), std::string::npos) << stats.err;
+  EXPECT_NE(stats.err.find("time         load"), std::string::npos) << stats.err;
+  // --shade-back: MIT 6.837 scenes show back faces black without it; every other format always
+  // shades them (the help says so), so a JSON scene is the same.
+  const std::string back = render((d / "back.txt").string(), {});
+  const std::string shaded = render((d / "back.txt").string(), {"--shade-back"});
+  EXPECT_FALSE(back.empty());
+  EXPECT_NE(shaded, back);
+  EXPECT_EQ(render(scene, {"--shade-back"}), base);
+  // --format: a JSON scene behind a .csg name reads only when named.
+  EXPECT_EQ(render((d / "json_named.csg").string(), {}), "");
+  EXPECT_EQ(render((d / "json_named.csg").string(), {"--format", "json"}), base);
+  EXPECT_EQ(render(scene, {"--format", "mit6837"}), "");
+  // --facets: round or faceted for OpenSCAD; a JSON scene has no facets to choose, and says so.
+  const std::string round = render((d / "ball.csg").string(), {"--imgsize=32,32"});
+  const std::string faceted =
+      render((d / "ball.csg").string(), {"--imgsize=32,32", "--facets=openscad"});
+  EXPECT_FALSE(round.empty());
+  EXPECT_NE(faceted, round);
+  Captured facets;
+  EXPECT_EQ(render(scene, {"--facets=openscad"}, &facets), base);
+  EXPECT_EQ(Count(facets.err, "warning: --facets=openscad applies to OpenSCAD scenes"), 1u)
+      << facets.err;
+  // --limit: too small a limit for the scene names itself; exit 2.
+  Captured limited;
+  EXPECT_EQ(render(scene, {"--limit", "maxNodes=2"}, &limited), "");
+  EXPECT_EQ(limited.status, 2);
+  EXPECT_NE(limited.err.find("maxNodes"), std::string::npos) << limited.err;
+}
+
+// The MIT 6.837 course's command lines keep working; what they ask for and csgrt does not
+// render is said once, on stderr.
+TEST(MitCommandLine, UnrenderedFlagsWarnOnceAndLeaveTheImageAsItIs) {
+  const fs::path d = CliDir("mit_flags"), io = CliDir("mit_flags_io");
+  const std::string scene =
+      std::string(CSGRT_SOURCE_DIR) + "/examples/mit6837/axes_and_spheres.txt";
+  auto run = [&](const std::string& stem, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"-input",
+                                     scene,
+                                     "-size",
+                                     "24",
+                                     "24",
+                                     "-output",
+                                     (d / (stem + ".tga")).string(),
+                                     "-depth",
+                                     "8",
+                                     "20",
+                                     (d / (stem + "_depth.tga")).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunCapturing(args, io);
+  };
+  const Captured plain = run("plain", {"-shadows"});
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(plain.err, "");
+  const Captured extra = run("extra", {"-shadows", "-bounces", "3", "-weight", "0.01", "-bounces",
+                                       "5", "-tessellation", "10", "5", "-gouraud"});
+  ASSERT_EQ(extra.status, 0) << extra.err;
+  // Once per command line, although it stands for two renders and -bounces came twice.
+  EXPECT_EQ(Count(extra.err,
+                  "csgrt: <command line>: warning: -bounces 3 is not rendered yet (reflection "
+                  "and refraction are not implemented); the image has no secondary rays\n"),
+            1u)
+      << extra.err;
+  EXPECT_EQ(Count(extra.err, "-bounces"), 1u) << extra.err;
+  EXPECT_EQ(Count(extra.err, "warning: -weight 0.01 is not rendered yet"), 1u) << extra.err;
+  // The preview's own options cannot change a ray-traced image: no warning, the same image.
+  EXPECT_EQ(Count(extra.err, "warning"), 2u) << extra.err;
+  EXPECT_EQ(Slurp(d / "extra.tga"), Slurp(d / "plain.tga"));
+  EXPECT_EQ(Slurp(d / "extra_depth.tga"), Slurp(d / "plain_depth.tga"));
+  EXPECT_FALSE(Slurp(d / "plain.tga").empty());
+  const Captured gui = run("gui", {"-shadows", "-gui"});
+  ASSERT_EQ(gui.status, 0) << gui.err;
+  EXPECT_EQ(Count(gui.err, "warning: -gui is not supported"), 1u) << gui.err;
+  EXPECT_EQ(Slurp(d / "gui.tga"), Slurp(d / "plain.tga"));
+  // A value is still required, and an unknown flag is still a usage error.
+  EXPECT_EQ(run("bad", {"-bounces"}).status, 2);
+  EXPECT_EQ(run("bad", {"-reflections"}).status, 2);
+}
+
+// `check` reads its scene with the same --format, --facets and --limit as render and spans.
+// Skipped when csgrt was built without the CGAL reference (no check subcommand).
+TEST(CheckCommand, HonoursTheSharedSceneOptions) {
+  const fs::path d = CliDir("check_options"), io = CliDir("check_options_io");
+  if (RunCapturing({"check", "--help"}, io).status != 0)
+    GTEST_SKIP() << "csgrt was built without the CGAL reference";
+  WriteText(d / "s.json", kFloorScene);
+  WriteText(d / "ball.csg", kCsgBall);
+  auto check = [&](const std::string& file, const std::string& csv,
+                   std::vector<std::string> extra) {
+    std::vector<std::string> args = {"check", file,    "--rays",           "40",       "--levels",
+                                     "0",     "--csv", (d / csv).string(), "--no-plot"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunCapturing(args, io);
+  };
+  // --limit: a scene over the limit is refused before any CGAL work, naming the limit.
+  const Captured limited = check((d / "s.json").string(), "limited.csv", {"--limit", "maxNodes=2"});
+  EXPECT_EQ(limited.status, 2);
+  EXPECT_NE(limited.err.find("maxNodes"), std::string::npos) << limited.err;
+  EXPECT_FALSE(fs::exists(d / "limited.csv"));
+  const Captured unknown = check((d / "s.json").string(), "u.csv", {"--limit", "maxNodez=2"});
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.err.find("unknown limit"), std::string::npos) << unknown.err;
+  // --format: a JSON scene with a .csg name reads only when named.
+  WriteText(d / "json_named.csg", kFloorScene);
+  EXPECT_EQ(check((d / "json_named.csg").string(), "n.csv", {}).status, 2);
+  EXPECT_EQ(check((d / "json_named.csg").string(), "n.csv", {"--format=json"}).status, 0);
+  // --facets=openscad checks the model OpenSCAD would export: its polyhedron is an exact leaf
+  // (no tessellation deviation), with OpenSCAD's facets instead of csgrt's icosphere.
+  auto csvRow = [&](const std::string& csv, const std::string& method) {
+    std::ifstream f(d / csv);
+    std::string header, line;
+    std::getline(f, header);
+    while (std::getline(f, line))
+      if (line.rfind(method + ",", 0) == 0) return header + "\n" + line;
+    return std::string();
+  };
+  auto column = [](const std::string& headerAndRow, const std::string& name) {
+    std::istringstream lines(headerAndRow);
+    std::string header, row;
+    std::getline(lines, header);
+    std::getline(lines, row);
+    std::istringstream h(header), r(row);
+    std::string key, value;
+    while (std::getline(h, key, ',') && std::getline(r, value, ','))
+      if (key == name) return value;
+    return std::string("?");
+  };
+  const Captured exact = check((d / "ball.csg").string(), "exact.csv", {});
+  ASSERT_EQ(exact.status, 0) << exact.err;
+  const Captured faceted = check((d / "ball.csg").string(), "faceted.csv", {"--facets=openscad"});
+  ASSERT_EQ(faceted.status, 0) << faceted.err;
+  const std::string exactRow = csvRow("exact.csv", "csgrt-polyhedral");
+  const std::string facetedRow = csvRow("faceted.csv", "csgrt-polyhedral");
+  ASSERT_FALSE(exactRow.empty());
+  ASSERT_FALSE(facetedRow.empty());
+  EXPECT_EQ(column(exactRow, "facets"), "20");  // a level-0 icosphere
+  EXPECT_NE(column(facetedRow, "facets"), "20");
+  EXPECT_GT(std::stod(column(exactRow, "deviation")), 0);
+  EXPECT_EQ(std::stod(column(facetedRow, "deviation")), 0);
+  // A JSON scene has no facets to choose: it is checked as it is, with a warning.
+  const Captured json = check((d / "s.json").string(), "json.csv", {"--facets=openscad"});
+  EXPECT_EQ(json.status, 0) << json.err;
+  EXPECT_EQ(Count(json.err, "warning: --facets=openscad applies to OpenSCAD scenes"), 1u)
+      << json.err;
 }
 
 }  // namespace

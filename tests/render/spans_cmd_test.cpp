@@ -247,6 +247,39 @@ TEST_F(SpansCommand, BadSceneExitsTwoWithItsLine) {
   EXPECT_NE(window.err.find("--tmin"), std::string::npos) << window.err;
 }
 
+TEST_F(SpansCommand, SharedSceneOptions) {
+  // --limit: a scene over a limit is refused, naming it.
+  const RunResult limited = Run(Data("box_minus_sphere.json") + " --limit maxNodes=2", "");
+  EXPECT_EQ(limited.status, 2);
+  EXPECT_NE(limited.err.find("maxNodes"), std::string::npos) << limited.err;
+  // Every limit of the readers can be given, the JSON value count too.
+  const RunResult values = Run(Data("box_minus_sphere.json") + " --limit maxJsonValues=3", "");
+  EXPECT_EQ(values.status, 2);
+  EXPECT_NE(values.err.find("maxJsonValues"), std::string::npos) << values.err;
+  EXPECT_EQ(values.err.find("unknown limit"), std::string::npos) << values.err;
+  // --format: the JSON scene is not an MIT 6.837 one.
+  EXPECT_EQ(Run(Data("box_minus_sphere.json") + " --format mit6837", "").status, 2);
+  const RunResult named = Run(Data("box_minus_sphere.json") + " --format json", "0 0 -5 0 0 1\n");
+  EXPECT_EQ(named.out, "2 4 4.5 5.5 6\n");
+  // --facets: OpenSCAD's hexagonal ball ($fn = 6) is thinner along x than the round one...
+  std::ofstream(dir_ / "ball.csg") << "sphere($fn = 6, $fa = 12, $fs = 2, r = 1);\n";
+  const std::string ball = "'" + (dir_ / "ball.csg").string() + "'";
+  const RunResult round = Run(ball, "0 0.5 -5 0 0 1\n");
+  const RunResult faceted = Run(ball + " --facets=openscad", "0 0.5 -5 0 0 1\n");
+  EXPECT_EQ(round.status, 0) << round.err;
+  EXPECT_EQ(faceted.status, 0) << faceted.err;
+  EXPECT_EQ(round.err + faceted.err, "");
+  EXPECT_NE(faceted.out, round.out);
+  // ...while a JSON scene has no facets to choose: the same answers, and a warning saying so.
+  const RunResult json =
+      Run(Data("box_minus_sphere.json") + " --facets=openscad", "0 0 -5 0 0 1\n");
+  EXPECT_EQ(json.status, 0);
+  EXPECT_EQ(json.out, "2 4 4.5 5.5 6\n");
+  EXPECT_NE(json.err.find("<command line>: warning: --facets=openscad applies to OpenSCAD scenes"),
+            std::string::npos)
+      << json.err;
+}
+
 TEST_F(SpansCommand, ManyRays) {
   // Throughput sanity and ordering: 20000 rays, one answer line each, in order.
   std::string in;
