@@ -46,7 +46,7 @@ void AddSceneOptions(CLI::App* command, SceneOptions* options) {
       ->add_option("--facets", options->facets,
                    "OpenSCAD inputs: exact (true spheres and cylinders) or openscad (tessellated "
                    "as OpenSCAD 2021 does, to compare with its exported mesh); other formats have "
-                   "no facets to choose")
+                   "no facets to choose (csgrt warns)")
       ->check(CLI::IsMember({"exact", "openscad"}))
       ->capture_default_str();
   command->add_option("--limit", options->limits,

@@ -793,6 +793,20 @@ TEST(MitCommandLine, UnrenderedFlagsWarnOnceAndLeaveTheImageAsItIs) {
   EXPECT_EQ(run("bad", {"-reflections"}).status, 2);
 }
 
+// csgrt stability: --filter picks the cases, --csv and --markdown write the table too.
+TEST(StabilityCommand, FilterCsvAndMarkdown) {
+  const fs::path d = CliDir("stability"), io = CliDir("stability_io");
+  const Captured c = RunCapturing({"stability", "--filter", "^sphere_far_1e", "--csv",
+                                   (d / "s.csv").string(), "--markdown", (d / "s.md").string()},
+                                  io);
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_EQ(Count(c.out, "sphere_far_1e"), 3u) << c.out;
+  EXPECT_EQ(Count(c.out, "sphere_tiny"), 0u) << c.out;
+  EXPECT_EQ(Count(Slurp(d / "s.csv"), "sphere_far_1e"), 3u);
+  EXPECT_EQ(Count(Slurp(d / "s.md"), "sphere_far_1e"), 3u);
+  EXPECT_EQ(RunCapturing({"stability", "--filter", "^no_such_case$"}, io).status, 2);
+}
+
 // `check` reads its scene with the same --format, --facets and --limit as render and spans.
 // Skipped when csgrt was built without the CGAL reference (no check subcommand).
 TEST(CheckCommand, HonoursTheSharedSceneOptions) {
@@ -853,6 +867,31 @@ TEST(CheckCommand, HonoursTheSharedSceneOptions) {
   EXPECT_NE(column(facetedRow, "facets"), "20");
   EXPECT_GT(std::stod(column(exactRow, "deviation")), 0);
   EXPECT_EQ(std::stod(column(facetedRow, "deviation")), 0);
+  // The check's own flags. --seed draws other rays (other errors against the analytic ball).
+  const Captured seeded = check((d / "ball.csg").string(), "seed2.csv", {"--seed", "2"});
+  ASSERT_EQ(seeded.status, 0) << seeded.err;
+  const std::string seededRow = csvRow("seed2.csv", "csgrt-polyhedral");
+  EXPECT_NE(column(seededRow, "mean_symdiff_vs_analytic"),
+            column(exactRow, "mean_symdiff_vs_analytic"));
+  // --levels (added to the 0 above): level 1 is a finer icosphere.
+  const Captured level1 = check((d / "ball.csg").string(), "level1.csv", {"--levels", "1"});
+  ASSERT_EQ(level1.status, 0) << level1.err;
+  EXPECT_EQ(column(csvRow("level1.csv", "csgrt-polyhedral,1"), "facets"), "80");
+  EXPECT_EQ(csvRow("exact.csv", "csgrt-polyhedral,1"), "");
+  // --no-bracket: the analytic row is compared with nothing instead of the bracket.
+  EXPECT_EQ(column(csvRow("exact.csv", "csgrt-analytic"), "compared_with"), "bracket-L0");
+  const Captured noBracket = check((d / "ball.csg").string(), "nob.csv", {"--no-bracket"});
+  ASSERT_EQ(noBracket.status, 0) << noBracket.err;
+  EXPECT_NE(column(csvRow("nob.csv", "csgrt-analytic"), "compared_with"), "bracket-L0");
+  // --no-plot: without it csgrt draws the PNG beside the CSV, or says why it could not.
+  EXPECT_FALSE(fs::exists(d / "exact.png"));
+  std::vector<std::string> plotted = {
+      "check", (d / "ball.csg").string(), "--rays", "40", "--levels", "0",
+      "--csv", (d / "plot.csv").string()};
+  const Captured plot = RunCapturing(plotted, io);
+  ASSERT_EQ(plot.status, 0) << plot.err;
+  EXPECT_TRUE(fs::exists(d / "plot.png") || plot.err.find("no plot:") != std::string::npos)
+      << plot.err;
   // A JSON scene has no facets to choose: it is checked as it is, with a warning.
   const Captured json = check((d / "s.json").string(), "json.csv", {"--facets=openscad"});
   EXPECT_EQ(json.status, 0) << json.err;
