@@ -864,6 +864,7 @@ TEST(CheckCommand, HonoursTheSharedSceneOptions) {
   ASSERT_FALSE(exactRow.empty());
   ASSERT_FALSE(facetedRow.empty());
   EXPECT_EQ(column(exactRow, "facets"), "20");  // a level-0 icosphere
+  EXPECT_EQ(column(exactRow, "rays"), "40");
   EXPECT_NE(column(facetedRow, "facets"), "20");
   EXPECT_GT(std::stod(column(exactRow, "deviation")), 0);
   EXPECT_EQ(std::stod(column(facetedRow, "deviation")), 0);
