@@ -269,7 +269,8 @@ int Run(const RenderCommandOptions& o) {
 Command AddRenderCommand(CLI::App& app) {
   auto opts = std::make_shared<RenderCommandOptions>();
   CLI::App* sub = app.add_subcommand("render", "Render a scene to an image (PNG, EXR, TGA, JPEG)");
-  sub->add_option("scene", opts->scene, "Scene file (JSON)")->required();
+  sub->add_option("scene", opts->scene, "Scene file (JSON, OpenSCAD .csg/.scad or MIT 6.837)")
+      ->required();
   sub->add_option("-o,--output", opts->output,
                   "Output image; the type comes from the extension (.png .exr .tga .jpg)")
       ->required();
@@ -294,8 +295,10 @@ Command AddRenderCommand(CLI::App& app) {
   sub->add_flag("--viewall", opts->viewall, "Fit the model's bounds in the view (OpenSCAD)");
   sub->add_flag("--autocenter", opts->autocenter,
                 "Look at the centre of the model's bounds (OpenSCAD)");
-  sub->add_flag("--shade-back", opts->shadeBack,
-                "Shade back faces (MIT 6.837 scenes show them black without it)");
+  sub->add_flag(
+      "--shade-back", opts->shadeBack,
+      "Shade back faces (MIT 6.837 scenes show them black without it; other formats always "
+      "shade them)");
   sub->add_option("--threads", opts->threads,
                   "Threads (default: all cores); the image is the same for any count")
       ->check(CLI::NonNegativeNumber);
