@@ -1,15 +1,11 @@
 #include "render/image/image_io.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
+#include <string_view>
 #include <vector>
 
 #include "render/image/image_module.h"
@@ -20,8 +16,6 @@ namespace csgrt {
 namespace fs = std::filesystem;
 
 namespace {
-
-char g_liveTemp[4096] = {0};
 
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -108,15 +102,13 @@ struct EncodedImage {
   size_t pixelBytes = 0;
 };
 
-void Encode(const std::string& path, ImageFormat format, const Image& img, PixelEncoding enc,
-            EncodedImage* e) {
+void Encode(ImageFormat format, const Image& img, PixelEncoding enc, EncodedImage* e) {
   int channels = img.channels;
   // JPEG and TGA have no one-channel float: widen grey to RGB for JPEG readers that expect it.
   const bool widen = channels == 1 && format == ImageFormat::kJpeg;
   if (widen) channels = 3;
   const bool isFloat = IsFloatFormat(format);
   CsgrtImageWriteRequest& rq = e->rq;
-  rq.path = path.c_str();
   rq.format = OiioFormatName(format);
   rq.width = img.width;
   rq.height = img.height;
@@ -143,24 +135,40 @@ void Encode(const std::string& path, ImageFormat format, const Image& img, Pixel
   }
 }
 
-bool WriteAs(const std::string& path, ImageFormat format, const Image& img, PixelEncoding enc,
-             ImageWriterProcess* writer, const std::atomic<bool>* cancel) {
+// The file's bytes: encoded by writer when it runs (false when *cancel stopped it), else here.
+bool EncodeWith(const std::string& name, ImageFormat format, const Image& img, PixelEncoding enc,
+                ImageWriterProcess* writer, const std::atomic<bool>* cancel,
+                std::vector<unsigned char>* bytes) {
   EncodedImage e;
-  Encode(path, format, img, enc, &e);
-  if (writer && writer->Running()) return writer->Write(e.rq, e.pixelBytes, cancel);
+  Encode(format, img, enc, &e);
+  if (writer && writer->Running()) return writer->Encode(e.rq, e.pixelBytes, name, cancel, bytes);
+  const ImageModule& m = GetImageModule();
+  unsigned char* data = nullptr;
+  size_t size = 0;
   char error[1024];
-  if (!GetImageModule().write(&e.rq, error, sizeof error))
-    throw std::runtime_error(path + ": " + error);
+  if (!m.encode(&e.rq, &data, &size, error, sizeof error))
+    throw std::runtime_error(name + ": " + error);
+  bytes->assign(data, data + size);
+  m.freeBytes(data);
   return true;
 }
 
 }  // namespace
 
+std::vector<unsigned char> EncodeImage(ImageFormat format, const Image& img, PixelEncoding enc) {
+  std::vector<unsigned char> bytes;
+  EncodeWith("image", format, img, enc, nullptr, nullptr, &bytes);
+  return bytes;
+}
+
 void WriteImage(const std::string& path, const Image& img, PixelEncoding enc) {
   ImageFormat f;
   if (!ImageFormatFromPath(path, &f))
     throw std::runtime_error(path + ": unknown image type (use .png, .exr, .tga, .jpg)");
-  WriteAs(path, f, img, enc, nullptr, nullptr);
+  std::vector<unsigned char> bytes;
+  EncodeWith(path, f, img, enc, nullptr, nullptr, &bytes);
+  WriteFileAtomically(path,
+                      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 Image ReadImage(const std::string& path) {
@@ -180,49 +188,37 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   if (!ImageFormatFromPath(path_, &format_))
     throw std::invalid_argument(path_ +
                                 ": unknown image type (use .png, .exr, .tga, .jpg or .jpeg)");
-  const fs::path p(path_);
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw std::invalid_argument(path_ + ": the output folder " + dir.string() + " does not exist");
-  if (fs::is_directory(p, ec)) throw std::invalid_argument(path_ + ": is a folder");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw std::invalid_argument(path_ + ": the output folder " + dir.string() + " is not writable");
-  // A hidden name beside the output that keeps its extension; the pid keeps concurrent renders
-  // to the same output from sharing it.
-  const std::string base = ".csgrt-" + std::to_string(::getpid()) + "-" + p.filename().string();
-  temp_ = (dir / base).string();
-  const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
-  if (fd < 0)
-    throw std::invalid_argument(path_ + ": cannot create a file in " + dir.string() + ": " +
-                                std::strerror(errno));
-  ::close(fd);
-  live_ = true;
-  if (temp_.size() < sizeof(g_liveTemp)) std::memcpy(g_liveTemp, temp_.c_str(), temp_.size() + 1);
+  try {
+    file_.emplace(path_);
+  } catch (const OutputError& e) {
+    // Before any rendering, a bad output is a bad argument like an unknown extension.
+    throw std::invalid_argument(e.what());
+  }
+  temp_ = file_->tempPath();
 }
 
-OutputFile::~OutputFile() { Discard(); }
+OutputFile::~OutputFile() = default;  // the AtomicFile removes an uncommitted temporary file
 
 bool OutputFile::Write(const Image& img, PixelEncoding enc, ImageWriterProcess* writer,
                        const std::atomic<bool>* cancel) {
-  return WriteAs(temp_, format_, img, enc, writer, cancel);
+  if (written_) throw std::logic_error(path_ + ": OutputFile::Write called twice");
+  std::vector<unsigned char> bytes;
+  try {
+    if (!EncodeWith(path_, format_, img, enc, writer, cancel, &bytes)) return false;
+  } catch (...) {
+    file_->Discard();  // no file will come: leave nothing behind until the destructor
+    throw;
+  }
+  file_->Write(bytes.data(), bytes.size());
+  written_ = true;
+  return true;
 }
 
 void OutputFile::Commit() {
-  std::error_code ec;
-  fs::rename(temp_, path_, ec);
-  if (ec) throw std::runtime_error(path_ + ": cannot rename the finished image: " + ec.message());
-  live_ = false;
-  g_liveTemp[0] = 0;
+  if (!written_) throw std::logic_error(path_ + ": OutputFile::Commit before Write");
+  file_->Commit();
 }
 
-void OutputFile::Discard() {
-  if (!live_) return;
-  g_liveTemp[0] = 0;
-  ::unlink(temp_.c_str());
-  live_ = false;
-}
-
-const char* LiveTempPath() { return g_liveTemp[0] ? g_liveTemp : nullptr; }
+void OutputFile::Discard() { file_->Discard(); }
 
 }  // namespace csgrt

@@ -1,11 +1,16 @@
-// Image output through OpenImageIO, with the "nothing lost" protocol: the image is written to a
-// temporary file in the output's own folder and renamed over the output only when complete, so
-// a failed or interrupted render never leaves a half file or destroys an existing one.
+// Image output through OpenImageIO, with the "nothing lost" protocol: OpenImageIO encodes the
+// image into memory and the bytes go through csgrt's one atomic output path
+// (csg/base/output_file.h: a temporary file in the output's own folder, every write checked,
+// synced, renamed over the output), so a failed or interrupted render never leaves a half file
+// or destroys an existing one.
 #pragma once
 
 #include <atomic>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "csg/base/output_file.h"
 #include "render/renderer.h"
 
 namespace csgrt {
@@ -24,8 +29,10 @@ inline bool IsFloatFormat(ImageFormat f) { return f == ImageFormat::kExr; }
 // as image viewers expect. Float formats always get the linear values.
 enum class PixelEncoding { kLinear, kSrgb };
 
-// Writes img to path (the format from its extension). Throws std::runtime_error on failure.
-// Writes path directly: use OutputFile for the temporary-then-rename protocol.
+// The bytes of img as a file of the given format. Throws std::runtime_error on failure.
+std::vector<unsigned char> EncodeImage(ImageFormat format, const Image& img, PixelEncoding enc);
+// Writes img to path (the format from its extension) atomically (WriteFileAtomically). Throws
+// std::runtime_error (OutputError when the file system fails) on failure, path unchanged.
 void WriteImage(const std::string& path, const Image& img, PixelEncoding enc);
 // Reads any image OpenImageIO reads, as float. Throws std::runtime_error on failure.
 Image ReadImage(const std::string& path);
@@ -45,11 +52,13 @@ class OutputFile {
   const std::string& path() const { return path_; }
   const std::string& tempPath() const { return temp_; }
 
-  // Writes the image into the temporary file (throws on failure, the output untouched):
-  // through writer when it runs (false when *cancel stopped it), else in this process.
+  // Encodes the image, through writer when it runs (false when *cancel stopped it) else in this
+  // process, and writes the bytes into the temporary file; once per OutputFile. Throws on
+  // failure (OutputError when the file system fails), the temporary file removed and the
+  // output untouched.
   bool Write(const Image& img, PixelEncoding enc, ImageWriterProcess* writer = nullptr,
              const std::atomic<bool>* cancel = nullptr);
-  // Renames the temporary file over the output.
+  // Syncs the temporary file and renames it over the output (AtomicFile::Commit).
   void Commit();
   // Removes the temporary file now.
   void Discard();
@@ -57,11 +66,11 @@ class OutputFile {
  private:
   std::string path_, temp_;
   ImageFormat format_;
-  bool live_ = false;  // the temporary file exists and is ours
+  std::optional<AtomicFile> file_;
+  bool written_ = false;
 };
 
-// The temporary file of the OutputFile alive right now, if any, for a signal handler that must
-// remove it before exiting (async-signal-safe: a fixed buffer).
-const char* LiveTempPath();
+// LiveTempPath() and RemoveLiveTempFiles() (csg/base/output_file.h) name and remove the
+// temporary file of a live OutputFile from a signal handler.
 
 }  // namespace csgrt

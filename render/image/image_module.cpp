@@ -38,11 +38,13 @@ LoadResult Load() {
       continue;
     }
     auto abi = reinterpret_cast<CsgrtImageAbiFn>(::dlsym(handle, "csgrt_image_abi"));
-    r.module.write = reinterpret_cast<CsgrtImageWriteFn>(::dlsym(handle, "csgrt_image_write"));
+    r.module.encode = reinterpret_cast<CsgrtImageEncodeFn>(::dlsym(handle, "csgrt_image_encode"));
+    r.module.freeBytes =
+        reinterpret_cast<CsgrtImageFreeBytesFn>(::dlsym(handle, "csgrt_image_free_bytes"));
     r.module.read = reinterpret_cast<CsgrtImageReadFn>(::dlsym(handle, "csgrt_image_read"));
     r.module.free = reinterpret_cast<CsgrtImageFreeFn>(::dlsym(handle, "csgrt_image_free"));
-    if (!abi || abi() != CSGRT_IMAGE_MODULE_ABI || !r.module.write || !r.module.read ||
-        !r.module.free) {
+    if (!abi || abi() != CSGRT_IMAGE_MODULE_ABI || !r.module.encode || !r.module.freeBytes ||
+        !r.module.read || !r.module.free) {
       tried += "\n  " + path + " (built for another version of csgrt)";
       ::dlclose(handle);
       r.module = {};

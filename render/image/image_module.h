@@ -9,7 +9,8 @@
 namespace csgrt {
 
 struct ImageModule {
-  CsgrtImageWriteFn write = nullptr;
+  CsgrtImageEncodeFn encode = nullptr;
+  CsgrtImageFreeBytesFn freeBytes = nullptr;
   CsgrtImageReadFn read = nullptr;
   CsgrtImageFreeFn free = nullptr;
 };

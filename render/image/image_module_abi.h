@@ -10,10 +10,9 @@
 extern "C" {
 
 // Bumped whenever a struct or a signature below changes.
-#define CSGRT_IMAGE_MODULE_ABI 1
+#define CSGRT_IMAGE_MODULE_ABI 2
 
 struct CsgrtImageWriteRequest {
-  const char* path;    // the file to write (the caller handles temporary files)
   const char* format;  // OpenImageIO format name: "png", "openexr", "targa", "jpeg"
   int width, height, channels;
   int isFloat;  // pixels are float (else uint8), interleaved, rows top to bottom
@@ -26,8 +25,12 @@ struct CsgrtImageWriteRequest {
 
 // Each returns 1 on success; on failure 0 and a message in error[0..errorSize).
 typedef int (*CsgrtImageAbiFn)(void);
-typedef int (*CsgrtImageWriteFn)(const CsgrtImageWriteRequest* request, char* error,
-                                 size_t errorSize);
+// Encodes the image into memory, not into a file: the caller writes the bytes itself, so that
+// every write is checked (OpenImageIO's PNG path ignores a short write) and goes through the
+// one atomic output path (csg/base/output_file.h). *bytes is freed with CsgrtImageFreeBytesFn.
+typedef int (*CsgrtImageEncodeFn)(const CsgrtImageWriteRequest* request, unsigned char** bytes,
+                                  size_t* size, char* error, size_t errorSize);
+typedef void (*CsgrtImageFreeBytesFn)(unsigned char* bytes);
 // Reads every channel of the first subimage as float; *pixels is freed with CsgrtImageFreeFn.
 typedef int (*CsgrtImageReadFn)(const char* path, int* width, int* height, int* channels,
                                 float** pixels, char* error, size_t errorSize);

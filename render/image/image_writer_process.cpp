@@ -15,6 +15,8 @@
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "render/image/image_module.h"
 
@@ -26,20 +28,21 @@ namespace {
 // file both processes hold (no copy through the socket).
 struct RequestHeader {
   int32_t width, height, channels, isFloat, jpegQuality, pngCompressionLevel;
-  uint32_t pathSize, formatSize, colorSpaceSize, channelNameSize;
+  uint32_t formatSize, colorSpaceSize, channelNameSize;
   int32_t hasChannelName;
   uint64_t pixelBytes;
 };
 
-enum ReplyStatus : int32_t { kWritten = 1, kWriteFailed = 0, kModuleMissing = 2 };
+enum ReplyStatus : int32_t { kEncoded = 1, kEncodeFailed = 0, kModuleMissing = 2 };
 
 // The writer sends this byte once it has tried to load the module, then, for the request, the
-// reply: this header and the message.
+// reply: this header, the message and the encoded file.
 constexpr char kReady = 'R';
 struct ReplyHeader {
   int32_t status;
   uint32_t messageSize;
   int64_t peakKb;
+  uint64_t fileBytes;
 };
 
 enum class Transfer { kDone, kCancelled, kBroken };
@@ -89,23 +92,24 @@ Transfer Receive(int fd, void* data, size_t n, const std::atomic<bool>* cancel =
 
   RequestHeader h{};
   if (Receive(fd, &h, sizeof h) != Transfer::kDone) ::_exit(0);  // the render ended, no image
-  std::string path(h.pathSize, '\0'), format(h.formatSize, '\0'),
-      colorSpace(h.colorSpaceSize, '\0'), channelName(h.channelNameSize, '\0');
-  for (std::string* s : {&path, &format, &colorSpace, &channelName})
+  std::string format(h.formatSize, '\0'), colorSpace(h.colorSpaceSize, '\0'),
+      channelName(h.channelNameSize, '\0');
+  for (std::string* s : {&format, &colorSpace, &channelName})
     if (Receive(fd, s->data(), s->size()) != Transfer::kDone) ::_exit(0);
   void* pixels = ::mmap(nullptr, h.pixelBytes, PROT_READ, MAP_SHARED, pixelsFd, 0);
 
   ReplyHeader reply{};
   std::string message;
+  unsigned char* file = nullptr;
+  size_t fileBytes = 0;
   if (!module) {
     reply.status = kModuleMissing;
     message = loadError;
   } else if (pixels == MAP_FAILED) {
-    reply.status = kWriteFailed;
+    reply.status = kEncodeFailed;
     message = std::string("cannot map the pixels: ") + std::strerror(errno);
   } else {
     CsgrtImageWriteRequest rq{};
-    rq.path = path.c_str();
     rq.format = format.c_str();
     rq.width = h.width;
     rq.height = h.height;
@@ -117,15 +121,18 @@ Transfer Receive(int fd, void* data, size_t n, const std::atomic<bool>* cancel =
     rq.jpegQuality = h.jpegQuality;
     rq.pngCompressionLevel = h.pngCompressionLevel;
     char error[1024] = {0};
-    reply.status = module->write(&rq, error, sizeof error) ? kWritten : kWriteFailed;
+    reply.status =
+        module->encode(&rq, &file, &fileBytes, error, sizeof error) ? kEncoded : kEncodeFailed;
     message = error;
   }
   rusage ru{};
   ::getrusage(RUSAGE_SELF, &ru);
   reply.peakKb = ru.ru_maxrss;
   reply.messageSize = static_cast<uint32_t>(message.size());
-  Send(fd, &reply, sizeof reply);
-  Send(fd, message.data(), message.size());
+  reply.fileBytes = reply.status == kEncoded ? fileBytes : 0;
+  if (Send(fd, &reply, sizeof reply) == Transfer::kDone &&
+      Send(fd, message.data(), message.size()) == Transfer::kDone && reply.fileBytes > 0)
+    Send(fd, file, fileBytes);
   ::_exit(0);  // no exit handlers: they belong to the parent
 }
 
@@ -199,15 +206,16 @@ bool ImageWriterProcess::StillLoading(int waitMs) const {
   return !loaded_.load(std::memory_order_relaxed);
 }
 
-bool ImageWriterProcess::Write(const CsgrtImageWriteRequest& rq, size_t pixelBytes,
-                               const std::atomic<bool>* cancel) {
-  if (pid_ <= 0) throw std::logic_error("ImageWriterProcess::Write: the writer is not running");
+bool ImageWriterProcess::Encode(const CsgrtImageWriteRequest& rq, size_t pixelBytes,
+                                const std::string& name, const std::atomic<bool>* cancel,
+                                std::vector<unsigned char>* bytes) {
+  if (pid_ <= 0) throw std::logic_error("ImageWriterProcess::Encode: the writer is not running");
   const auto start = std::chrono::steady_clock::now();
   char ready = 0;
   Transfer t = Receive(fd_, &ready, 1, cancel);
   waited_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (t == Transfer::kDone && ready != kReady) t = Transfer::kBroken;
-  const std::string path = rq.path, format = rq.format, colorSpace = rq.colorSpace,
+  const std::string format = rq.format, colorSpace = rq.colorSpace,
                     channelName = rq.channelName ? rq.channelName : "";
   RequestHeader h{};
   h.width = rq.width;
@@ -216,7 +224,6 @@ bool ImageWriterProcess::Write(const CsgrtImageWriteRequest& rq, size_t pixelByt
   h.isFloat = rq.isFloat;
   h.jpegQuality = rq.jpegQuality;
   h.pngCompressionLevel = rq.pngCompressionLevel;
-  h.pathSize = static_cast<uint32_t>(path.size());
   h.formatSize = static_cast<uint32_t>(format.size());
   h.colorSpaceSize = static_cast<uint32_t>(colorSpace.size());
   h.channelNameSize = static_cast<uint32_t>(channelName.size());
@@ -227,31 +234,33 @@ bool ImageWriterProcess::Write(const CsgrtImageWriteRequest& rq, size_t pixelByt
   if (t == Transfer::kDone && !SharePixels(rq.pixels, pixelBytes)) {
     const std::string why = std::strerror(errno);  // before Stop's calls can change errno
     Stop();
-    throw std::runtime_error(path +
+    throw std::runtime_error(name +
                              ": cannot share the pixels with the image writer process: " + why);
   }
   if (t == Transfer::kDone) t = Send(fd_, &h, sizeof h, cancel);
-  for (const std::string* s : {&path, &format, &colorSpace, &channelName})
+  for (const std::string* s : {&format, &colorSpace, &channelName})
     if (t == Transfer::kDone) t = Send(fd_, s->data(), s->size(), cancel);
   ReplyHeader reply{};
   if (t == Transfer::kDone) t = Receive(fd_, &reply, sizeof reply, cancel);
   std::string message(t == Transfer::kDone ? reply.messageSize : 0, '\0');
   if (t == Transfer::kDone) t = Receive(fd_, message.data(), message.size(), cancel);
+  bytes->assign(t == Transfer::kDone ? reply.fileBytes : 0, 0);
+  if (t == Transfer::kDone) t = Receive(fd_, bytes->data(), bytes->size(), cancel);
 
   if (t == Transfer::kCancelled) {
-    Stop();  // killed and reaped before the caller removes the file it may be writing
+    Stop();  // killed and reaped: it sends nothing more
     return false;
   }
   if (t == Transfer::kBroken) {
     const int status = Stop();
-    throw std::runtime_error(path + ": the image writer process ended before writing it (" +
+    throw std::runtime_error(name + ": the image writer process ended before writing it (" +
                              DescribeExit(status) + ")");
   }
   Stop();
   writerPeakKb_ = reply.peakKb;
-  if (reply.status == kWritten) return true;
+  if (reply.status == kEncoded) return true;
   if (reply.status == kModuleMissing) throw std::runtime_error(message);
-  throw std::runtime_error(path + ": " + message);
+  throw std::runtime_error(name + ": " + message);
 }
 
 }  // namespace csgrt

@@ -1,6 +1,8 @@
-// The render command's image writer: a child process, forked before any thread exists, that
+// The render command's image encoder: a child process, forked before any thread exists, that
 // loads the image module (OpenImageIO and its ~260 libraries, about 0.45 s of dynamic linking)
-// while the parent reads and renders the scene, then writes the image it is sent.
+// while the parent reads and renders the scene, then encodes the image it is sent and sends the
+// file's bytes back. The parent writes them (csg/base/output_file.h): one checked, atomic path
+// for every file, whichever process encoded it.
 //
 // Why a process and not a thread: loading the libraries maps and relocates hundreds of files,
 // and in the renderer's own address space every mmap/mprotect contends with the render threads'
@@ -13,6 +15,7 @@
 #include <atomic>
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "render/image/image_module_abi.h"
 
@@ -34,16 +37,18 @@ class ImageWriterProcess {
   bool Running() const { return pid_ > 0; }
   pid_t Pid() const { return pid_; }
   // True while the writer is still loading the module; waits up to waitMs for it to finish.
-  // Safe to call from several threads at once (between Start and Write).
+  // Safe to call from several threads at once (between Start and Encode).
   bool StillLoading(int waitMs) const;
 
-  // Sends the request and its pixels (pixelBytes of them) and waits until the writer has
-  // written the file rq.path. Throws std::runtime_error with the writer's message (a missing
-  // module, a failed write, a writer that died). When *cancel becomes true the writer is killed
-  // and Write returns false; true once the file is written.
-  bool Write(const CsgrtImageWriteRequest& rq, size_t pixelBytes, const std::atomic<bool>* cancel);
+  // Sends the request and its pixels (pixelBytes of them) and waits for the encoded file, which
+  // it puts in *bytes. Throws std::runtime_error with the writer's message, prefixed with name
+  // (the output's path), for a missing module, a failed encoding or a writer that died. When
+  // *cancel becomes true the writer is killed and Encode returns false; true once *bytes holds
+  // the file. One request per writer: it exits after answering.
+  bool Encode(const CsgrtImageWriteRequest& rq, size_t pixelBytes, const std::string& name,
+              const std::atomic<bool>* cancel, std::vector<unsigned char>* bytes);
 
-  // After a Write: how long it waited for the module to finish loading, and the writer's peak
+  // After an Encode: how long it waited for the module to finish loading, and the writer's peak
   // resident memory (it runs beside the renderer, so the two add up).
   double SecondsWaitedForModule() const { return waited_; }
   long WriterPeakKb() const { return writerPeakKb_; }

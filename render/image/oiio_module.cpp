@@ -1,11 +1,15 @@
-// libcsgrt_oiio.so: image reading and writing through OpenImageIO behind the C interface of
-// render/image/image_module_abi.h. Loaded at run time by render/image/image_module.cpp.
+// libcsgrt_oiio.so: image encoding (into memory) and reading through OpenImageIO behind the C
+// interface of render/image/image_module_abi.h. Loaded at run time by
+// render/image/image_module.cpp.
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "render/image/image_module_abi.h"
 
@@ -26,11 +30,15 @@ extern "C" {
 
 __attribute__((visibility("default"))) int csgrt_image_abi(void) { return CSGRT_IMAGE_MODULE_ABI; }
 
-__attribute__((visibility("default"))) int csgrt_image_write(const CsgrtImageWriteRequest* rq,
-                                                             char* error, size_t errorSize) {
+__attribute__((visibility("default"))) int csgrt_image_encode(const CsgrtImageWriteRequest* rq,
+                                                              unsigned char** bytes, size_t* size,
+                                                              char* error, size_t errorSize) {
   try {
     auto out = OIIO::ImageOutput::create(rq->format);
     if (!out) return Fail(std::string("OpenImageIO cannot write ") + rq->format, error, errorSize);
+    if (!out->supports("ioproxy"))
+      return Fail(std::string("OpenImageIO cannot write ") + rq->format + " into memory", error,
+                  errorSize);
     const OIIO::TypeDesc type = rq->isFloat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
     OIIO::ImageSpec spec(rq->width, rq->height, rq->channels, type);
     if (rq->channelName) spec.channelnames = {rq->channelName};
@@ -39,16 +47,31 @@ __attribute__((visibility("default"))) int csgrt_image_write(const CsgrtImageWri
     if (std::strcmp(rq->format, "jpeg") == 0) spec.attribute("CompressionQuality", rq->jpegQuality);
     if (std::strcmp(rq->format, "png") == 0)
       spec.attribute("png:compressionLevel", rq->pngCompressionLevel);
-    if (!out->open(rq->path, spec))
-      return Fail("cannot write: " + out->geterror(), error, errorSize);
+    // Into memory: the proxy takes every byte, the name opens no file.
+    std::vector<unsigned char> buffer;
+    OIIO::Filesystem::IOVecOutput memory(buffer);
+    if (!out->set_ioproxy(&memory))
+      return Fail("cannot encode: " + out->geterror(), error, errorSize);
+    if (!out->open("memory", spec))
+      return Fail("cannot encode: " + out->geterror(), error, errorSize);
     const bool ok = out->write_image(type, rq->pixels);
     const std::string err = ok ? std::string() : out->geterror();
     if (!out->close() || !ok)
-      return Fail("cannot write: " + (err.empty() ? out->geterror() : err), error, errorSize);
+      return Fail("cannot encode: " + (err.empty() ? out->geterror() : err), error, errorSize);
+    unsigned char* copy =
+        static_cast<unsigned char*>(std::malloc(std::max<size_t>(buffer.size(), 1)));
+    if (!copy) return Fail("cannot encode: out of memory", error, errorSize);
+    std::memcpy(copy, buffer.data(), buffer.size());
+    *bytes = copy;
+    *size = buffer.size();
     return 1;
   } catch (const std::exception& e) {
-    return Fail(std::string("cannot write: ") + e.what(), error, errorSize);
+    return Fail(std::string("cannot encode: ") + e.what(), error, errorSize);
   }
+}
+
+__attribute__((visibility("default"))) void csgrt_image_free_bytes(unsigned char* bytes) {
+  std::free(bytes);
 }
 
 __attribute__((visibility("default"))) int csgrt_image_read(const char* path, int* width,
