@@ -141,7 +141,14 @@ bool EncodeWith(const std::string& name, ImageFormat format, const Image& img, P
                 std::vector<unsigned char>* bytes) {
   EncodedImage e;
   Encode(format, img, enc, &e);
-  if (writer && writer->Running()) return writer->Encode(e.rq, e.pixelBytes, name, cancel, bytes);
+  if (writer && writer->Running()) {
+    try {
+      return writer->Encode(e.rq, e.pixelBytes, name, cancel, bytes);
+    } catch (const WriterUnavailable&) {
+      // Only the hand-over failed: this process can still encode the image (after loading the
+      // module, which the writer was loading for it).
+    }
+  }
   const ImageModule& m = GetImageModule();
   unsigned char* data = nullptr;
   size_t size = 0;

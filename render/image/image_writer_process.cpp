@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "csg/base/output_file.h"
 #include "render/image/image_module.h"
 
 namespace csgrt {
@@ -232,10 +233,10 @@ bool ImageWriterProcess::Encode(const CsgrtImageWriteRequest& rq, size_t pixelBy
 
   // The pixels first: the writer reads them as soon as the request has arrived.
   if (t == Transfer::kDone && !SharePixels(rq.pixels, pixelBytes)) {
-    const std::string why = std::strerror(errno);  // before Stop's calls can change errno
+    const int err = errno;  // before Stop's calls can change it
     Stop();
-    throw std::runtime_error(name +
-                             ": cannot share the pixels with the image writer process: " + why);
+    throw WriterUnavailable(name + ": cannot share the pixels with the image writer process: " +
+                            DescribeOutputErrno(err));
   }
   if (t == Transfer::kDone) t = Send(fd_, &h, sizeof h, cancel);
   for (const std::string* s : {&format, &colorSpace, &channelName})

@@ -14,12 +14,21 @@
 
 #include <atomic>
 #include <cstddef>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "render/image/image_module_abi.h"
 
 namespace csgrt {
+
+// The writer could not be given the image (the shared memory for its pixels could not be made:
+// memory, or a file-size limit below the pixels' size); it is stopped, and the caller may
+// encode the image itself.
+class WriterUnavailable : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 class ImageWriterProcess {
  public:
@@ -42,7 +51,8 @@ class ImageWriterProcess {
 
   // Sends the request and its pixels (pixelBytes of them) and waits for the encoded file, which
   // it puts in *bytes. Throws std::runtime_error with the writer's message, prefixed with name
-  // (the output's path), for a missing module, a failed encoding or a writer that died. When
+  // (the output's path), for a missing module, a failed encoding or a writer that died, and
+  // WriterUnavailable when the pixels cannot be shared with it. When
   // *cancel becomes true the writer is killed and Encode returns false; true once *bytes holds
   // the file. One request per writer: it exits after answering.
   bool Encode(const CsgrtImageWriteRequest& rq, size_t pixelBytes, const std::string& name,

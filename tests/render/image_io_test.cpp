@@ -7,10 +7,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <stdexcept>
 #include <vector>
 
+#include "csg/output_failures.h"
 #include "render/image/image_io.h"
+#include "render/image/image_module.h"
 #include "render/test_images.h"
 
 namespace csgrt {
@@ -186,6 +189,70 @@ TEST(ImageIo, BadOutputsAreRejectedBeforeRendering) {
   }
   fs::remove_all(d / "dir.png");
   EXPECT_EQ(Listing(d).size(), fs::exists(d / "ro") ? 1u : 0u);
+}
+
+// Writes each format under failure (a file-size limit, or a full disk) through both entry points,
+// WriteImage and OutputFile; each must throw naming the cause and keep the earlier file.
+void ExpectEveryFormatKeepsTheEarlierFile(
+    const fs::path& d, const std::string& cause,
+    const std::function<void(const std::function<void()>&)>& underFailure) {
+  const Image img = Noise(160, 120, 3);
+  for (const char* ext : {"png", "exr", "tga", "jpg"}) {
+    for (const bool viaOutputFile : {false, true}) {
+      const fs::path out = d / (std::string("img.") + ext);
+      const std::string earlier = "an earlier image, not to be lost: " + std::string(ext);
+      { std::ofstream(out, std::ios::binary) << earlier; }
+      std::string error = "no error";
+      underFailure([&] {
+        try {
+          if (viaOutputFile) {
+            OutputFile f(out.string());
+            f.Write(img, PixelEncoding::kSrgb);
+            f.Commit();
+          } else {
+            WriteImage(out.string(), img, PixelEncoding::kSrgb);
+          }
+        } catch (const std::runtime_error& e) {
+          error = e.what();
+        }
+      });
+      EXPECT_NE(error.find(out.string() + ": cannot write: " + cause), std::string::npos)
+          << ext << (viaOutputFile ? " (OutputFile)" : " (WriteImage)") << ": " << error;
+      EXPECT_EQ(Slurp(out), earlier) << ext;
+      const std::vector<std::string> left = Listing(d);
+      EXPECT_EQ(std::count_if(left.begin(), left.end(),
+                              [](const std::string& n) { return n.rfind(".csgrt-", 0) == 0; }),
+                0)
+          << ext << ": a temporary file was left";
+      fs::remove(out);
+    }
+  }
+}
+
+TEST(ImageIo, EveryFormatUnderAFileSizeLimitKeepsTheEarlierFile) {
+  const fs::path d = TestDir("fsize");
+  GetImageModule();  // loaded before the limit: loading writes nothing, but keep it out of it
+  ExpectEveryFormatKeepsTheEarlierFile(d, "file too large (file-size limit)",
+                                       [](const std::function<void()>& write) {
+                                         testing::FileSizeLimit limit(4096);
+                                         ASSERT_TRUE(limit.ok());
+                                         write();
+                                       });
+}
+
+TEST(ImageIo, EveryFormatOnAFullDiskKeepsTheEarlierFile) {
+  const fs::path d = TestDir("full");
+  testing::SmallTmpfs disk(d / "disk", "256k");
+  if (!disk.ok()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  const fs::path disk_dir = d / "disk";
+  ExpectEveryFormatKeepsTheEarlierFile(disk_dir, "disk full",
+                                       [&](const std::function<void()>& write) {
+                                         // Room for the earlier file (one page) and a little more,
+                                         // not for any of the images.
+                                         testing::FillUntilFree(disk_dir, "filler", 8192);
+                                         write();
+                                         fs::remove(disk_dir / "filler");
+                                       });
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
-// The image writer process: it writes what it is sent, reports a missing module and its own
-// death as errors, stops at once when cancelled, and is always reaped.
+// The image writer process: it encodes what it is sent (the file is written here), reports a
+// missing module and its own death as errors, stops at once when cancelled, and is always reaped.
 #include "render/image/image_writer_process.h"
 
 #include <dlfcn.h>
@@ -12,9 +12,12 @@
 #include <cerrno>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
+#include "csg/output_failures.h"
 #include "render/image/image_io.h"
 #include "render/image/image_module.h"
 #include "render/test_images.h"
@@ -128,6 +131,47 @@ TEST(ImageWriterProcess, AWriterThatDiesIsAnError) {
             std::string::npos)
       << m;
   EXPECT_FALSE(writer.Running());
+}
+
+// The writer only encodes: its bytes are written here, through the checked path, so a write
+// that fails (a file-size limit here) is an error naming the cause and the earlier file stays.
+// The limit is the size of the 8-bit pixels: the shared memory they go through fits, the PNG and
+// TGA files of noise do not. Below the pixels' size (JPEG and EXR here: 4096 bytes) the pixels
+// cannot be shared, and this process encodes the image itself: the same error.
+TEST(ImageWriterProcess, ItsBytesGoThroughTheCheckedWriter) {
+  const fs::path d = TestDir("fsize");
+  const Image img = Noise(160, 120, 3);
+  const rlim_t pixelBytes = 160 * 120 * 3;
+  for (const char* name : {"a.png", "a.tga", "a.jpg", "a.exr"}) {
+    const bool byWriter =
+        fs::path(name).extension() == ".png" || fs::path(name).extension() == ".tga";
+    const fs::path out = d / name;
+    { std::ofstream(out, std::ios::binary) << "earlier"; }
+    ImageWriterProcess writer;
+    ASSERT_TRUE(writer.Start());
+    std::string error = "no error";
+    {
+      OutputFile f(out.string());
+      testing::FileSizeLimit limit(byWriter ? pixelBytes : 4096);
+      try {
+        f.Write(img, PixelEncoding::kSrgb, &writer, nullptr);
+        f.Commit();
+      } catch (const std::runtime_error& e) {
+        error = e.what();
+      }
+    }
+    EXPECT_NE(error.find(out.string() + ": cannot write: file too large (file-size limit)"),
+              std::string::npos)
+        << error;
+    EXPECT_FALSE(writer.Running());
+    if (byWriter) {
+      EXPECT_GT(writer.WriterPeakKb(), 0) << name << ": the writer did not encode it";
+    }
+    std::ifstream in(out, std::ios::binary);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "earlier") << name;
+    EXPECT_EQ(std::distance(fs::directory_iterator(d), fs::directory_iterator()), 1) << name;
+    fs::remove(out);
+  }
 }
 
 TEST(ImageWriterProcess, AnUnusedWriterIsReaped) {

@@ -1,6 +1,7 @@
 // Helpers the image tests share: a fresh output folder, a test pattern, and reading an image back.
 #pragma once
 
+#include <cstdint>
 #include <exception>
 #include <filesystem>
 #include <string>
@@ -26,6 +27,18 @@ inline Image Gradient(int w, int h, int c) {
     for (int x = 0; x < w; ++x)
       for (int k = 0; k < c; ++k)
         img.At(x, y)[k] = static_cast<float>((x + 3 * y + 7 * k) % 256) / 255;
+  return img;
+}
+
+// Pseudo-random values (a fixed sequence): an image no format compresses much, so that every
+// format's file is far larger than a small file-size limit or the space left on a small disk.
+inline Image Noise(int w, int h, int c) {
+  Image img(w, h, c);
+  uint32_t x = 12345;
+  for (float& v : img.pixels) {
+    x = x * 1664525u + 1013904223u;
+    v = static_cast<float>(x >> 8) / 16777216.0f;
+  }
   return img;
 }
 
