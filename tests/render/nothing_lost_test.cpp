@@ -12,11 +12,14 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <set>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "csg/output_failures.h"
 
 namespace {
 
@@ -45,6 +48,13 @@ const char* kScene = R"({
     { "box": { "min": [-4, -4, -2], "max": [4, 4, -1.5] } } ] }
 })";
 
+// The render's temporary file (hidden, beside the output) while it runs.
+bool HasTempFile(const fs::path& dir) {
+  for (const std::string& n : Listing(dir))
+    if (n.rfind(".csgrt-", 0) == 0) return true;
+  return false;
+}
+
 class NothingLost : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -65,12 +75,14 @@ class NothingLost : public ::testing::Test {
     fs::remove_all(dir_, ec);
   }
 
-  // Starts csgrt with args (no shell), in working folder cwd, stderr into dir_/stderr.txt.
-  pid_t Start(const std::vector<std::string>& args, const fs::path& cwd) {
+  // Starts csgrt with args (no shell), in working folder cwd, stderr into dir_/stderr.txt;
+  // under a file-size limit of fsizeLimit bytes (SIGXFSZ ignored) when it is not 0.
+  pid_t Start(const std::vector<std::string>& args, const fs::path& cwd, rlim_t fsizeLimit = 0) {
     const std::string err = (dir_ / "stderr.txt").string();
     const pid_t pid = fork();
     if (pid == 0) {
       if (chdir(cwd.c_str()) != 0) _exit(126);
+      if (fsizeLimit) csgrt::testing::FileSizeLimit::ApplyInChild(fsizeLimit);
       const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (fd >= 0) dup2(fd, 2);
       std::vector<char*> argv;
@@ -88,21 +100,35 @@ class NothingLost : public ::testing::Test {
     if (waitpid(pid, &st, 0) != pid) return -1000;
     return WIFEXITED(st) ? WEXITSTATUS(st) : -WTERMSIG(st);
   }
-  int Run(const std::vector<std::string>& args, const fs::path& cwd) {
-    return Wait(Start(args, cwd));
+  int Run(const std::vector<std::string>& args, const fs::path& cwd, rlim_t fsizeLimit = 0) {
+    return Wait(Start(args, cwd, fsizeLimit));
+  }
+
+  // Renders into dir/image.EXT for every format over an earlier file, with prepare() run just
+  // before each render and under fsizeLimit: each must exit 2 naming cause and keep the earlier
+  // file byte for byte, with no temporary file left.
+  void ExpectEveryFormatFails(const fs::path& dir, const std::string& cause, rlim_t fsizeLimit,
+                              const std::function<void()>& prepare) {
+    for (const char* ext : {"png", "exr", "tga", "jpg"}) {
+      const fs::path out = dir / (std::string("image.") + ext);
+      const std::string earlier = std::string("an earlier render, not to be lost: ") + ext;
+      std::ofstream(out, std::ios::binary) << earlier;
+      prepare();
+      const int status =
+          Run({"render", scene_, "-o", out.string(), "--imgsize", "256,192"}, dir_, fsizeLimit);
+      EXPECT_EQ(status, 2) << ext << ": " << Stderr();
+      EXPECT_NE(Stderr().find(out.string() + ": cannot write: " + cause), std::string::npos)
+          << Stderr();
+      EXPECT_TRUE(Slurp(out) == earlier) << ext << ": the earlier image was changed";
+      EXPECT_FALSE(HasTempFile(dir)) << ext;
+      fs::remove(out);
+    }
   }
   std::string Stderr() const { return Slurp(dir_ / "stderr.txt"); }
 
   std::string binary_, scene_;
   fs::path dir_;
 };
-
-// The render's temporary file (hidden, beside the output) while it runs.
-bool HasTempFile(const fs::path& dir) {
-  for (const std::string& n : Listing(dir))
-    if (n.rfind(".csgrt-", 0) == 0) return true;
-  return false;
-}
 
 void InterruptLongRender(pid_t pid, int sig, const fs::path& outDir, bool* sawTemp) {
   // Wait until the render is under way (its temporary file exists), then a little longer so the
@@ -241,6 +267,26 @@ TEST_F(NothingLost, MissingImageModuleKeepsTheEarlierOutput) {
   EXPECT_NE(Stderr().find(missing + " (no such file)"), std::string::npos) << Stderr();
   EXPECT_EQ(Slurp(out), "an earlier render");
   EXPECT_EQ(Listing(dir_ / "out"), std::set<std::string>{"image.png"});
+}
+
+// A write that fails mid-file (a file-size limit, any user) is status 2 for every format, the
+// cause named and the earlier image kept (OpenImageIO's own PNG writer reported no error here).
+TEST_F(NothingLost, AFileSizeLimitFailsEveryFormatAndKeepsTheEarlierImage) {
+  ExpectEveryFormatFails(dir_ / "out", "file too large (file-size limit)", 2048, [] {});
+  EXPECT_TRUE(Listing(dir_ / "out").empty());
+}
+
+// A full disk (a small tmpfs, filled; root only, as CI runs).
+TEST_F(NothingLost, AFullDiskFailsEveryFormatAndKeepsTheEarlierImage) {
+  const fs::path disk = dir_ / "disk";
+  csgrt::testing::SmallTmpfs tmpfs(disk, "256k");
+  if (!tmpfs.ok()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  ExpectEveryFormatFails(disk, "disk full", 0, [&] {
+    fs::remove(disk / "filler");
+    csgrt::testing::FillUntilFree(disk, "filler", 0);  // a new file, but no byte of it, fits
+  });
+  fs::remove(disk / "filler");
+  EXPECT_TRUE(Listing(disk).empty());
 }
 
 // Commands that write no image never load OpenImageIO, so a broken module does not stop them.
