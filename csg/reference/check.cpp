@@ -1,8 +1,12 @@
 #include "csg/reference/check.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <iomanip>
@@ -12,6 +16,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "csg/base/output_file.h"
 #include "csg/reference/plot_script.h"
 #include "csg/tree.h"
 
@@ -496,34 +501,55 @@ void WriteRays(const CheckReport& report, std::ostream& out) {
   }
 }
 
-bool WritePlot(const std::string& csvPath, const std::string& pngPath, std::string* error) {
+void DrawPlot(const std::string& csvPath, const std::string& pngPath) {
+  // The temporary file first: a folder that cannot take the plot fails before Python starts.
+  AtomicFile png(pngPath);
+  png.ReleaseDescriptor();  // the script writes it by name
   // Debian's python3-matplotlib belongs to /usr/bin/python3, not to a python3 first on PATH.
   const char* python = "/usr/bin/python3";
-  if (std::FILE* f = std::fopen(python, "r"))
-    std::fclose(f);
-  else
-    python = "python3";
+  if (::access(python, X_OK) != 0) python = "python3";
   auto quote = [](const std::string& s) {
     std::string q = "'";
     for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
     return q + "'";
   };
-  const std::string cmd =
-      std::string(python) + " - " + quote(csvPath) + " " + quote(pngPath) + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "w");
-  if (!p) {
-    if (error) *error = "cannot run " + std::string(python);
-    return false;
-  }
-  std::fputs(kPlotScript, p);
+  // The script as an argument (sys.argv is then ['-c', CSV, PNG]), so that its output, errors
+  // included, can be read back for the message.
+  const std::string cmd = std::string(python) + " -c " + quote(kPlotScript) + " " + quote(csvPath) +
+                          " " + quote(png.tempPath()) + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (!p) throw std::runtime_error(pngPath + ": cannot run " + std::string(python));
+  std::string output;
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) output.append(buf, n);
   const int status = pclose(p);
   if (status != 0) {
-    if (error)
-      *error =
-          std::string(python) + " with matplotlib failed (status " + std::to_string(status) + ")";
+    // The last line of a Python traceback says what went wrong (ENOSPC: "[Errno 28] No space
+    // left on device").
+    while (!output.empty() && output.back() == '\n') output.pop_back();
+    const std::string last = output.substr(output.find_last_of('\n') + 1);
+    throw std::runtime_error(pngPath + ": " + python + " with matplotlib failed (status " +
+                             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : status) +
+                             ")" + (last.empty() ? "" : ": " + last) + "; nothing was changed");
+  }
+  // A script that exits 0 without drawing (or a truncated file) must not replace a plot.
+  char head[8] = {0};
+  std::FILE* f = std::fopen(png.tempPath().c_str(), "rb");
+  const size_t got = f ? std::fread(head, 1, sizeof head, f) : 0;
+  if (f) std::fclose(f);
+  if (got != sizeof head || std::memcmp(head, "\x89PNG\r\n\x1a\n", 8) != 0)
+    throw std::runtime_error(pngPath + ": the plot script wrote no PNG; nothing was changed");
+  png.Commit();
+}
+
+bool WritePlot(const std::string& csvPath, const std::string& pngPath, std::string* error) {
+  try {
+    DrawPlot(csvPath, pngPath);
+    return true;
+  } catch (const std::exception& e) {
+    if (error) *error = e.what();
     return false;
   }
-  return true;
 }
 
 }  // namespace csgrt::reference

@@ -104,7 +104,13 @@ void WriteCsv(const CheckReport& report, std::ostream& out);
 // comment lines with its window and both answers.
 void WriteRays(const CheckReport& report, std::ostream& out);
 // Error against run time, log-log, from the CSV (runs examples/plot_check.py, embedded, with
-// /usr/bin/python3 and matplotlib). False with a message when it cannot.
+// /usr/bin/python3 and matplotlib), written as every csgrt output is (csg/base/output_file.h):
+// the script draws into a temporary file beside pngPath, which replaces pngPath only once the
+// script succeeded and the file is a PNG. Throws OutputError when the file system fails, or
+// std::runtime_error naming what failed (no Python, no matplotlib, the script's last message);
+// pngPath is then unchanged and no temporary file is left.
+void DrawPlot(const std::string& csvPath, const std::string& pngPath);
+// DrawPlot for a caller that goes on without the plot: false and DrawPlot's message in *error.
 bool WritePlot(const std::string& csvPath, const std::string& pngPath, std::string* error);
 
 }  // namespace csgrt::reference
