@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "tests/csg/output_failures.h"
 #include "csg/reference/check.h"
+#include "tests/csg/output_failures.h"
 
 namespace csgrt::reference {
 namespace {
