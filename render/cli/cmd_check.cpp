@@ -3,13 +3,13 @@
 // against CGAL Nef booleans over the same polyhedral leaves, and the error of each answer
 // against its run time (csg/reference/check.h says what every column means).
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "csg/base/input_error.h"
+#include "csg/base/output_file.h"
 #include "csg/reference/check.h"
 #include "render/cli/cli.h"
 #include "render/cli/scene_options.h"
@@ -61,43 +61,37 @@ Command AddCheckCommand(CLI::App& app) {
   sub->add_flag("--no-plot", args->noPlot, "do not draw the PNG");
   sub->add_flag("!--no-bracket", args->check.bracket,
                 "skip the inner/outer bracket check of the analytic spans");
-  return {sub, [args, levels] {
-            args->check.levelsGiven = levels->count() > 0;
-            const Scene scene = LoadScene(args->scene, ToLoadOptions(args->sceneOptions));
-            WarnAboutUnreadSceneOptions(args->sceneOptions, scene, stderr);
-            if (!scene.root) throw InputError(args->scene, 0, 0, "the scene has no solid to check");
-            const reference::CheckReport report =
-                reference::RunCheck(*scene.root, args->check, &std::cerr);
-            reference::PrintTable(report, std::cout);
-            {
-              std::ofstream csv(args->csv);
-              if (!csv) throw InputError(args->csv, 0, 0, "cannot write the CSV file");
-              reference::WriteCsv(report, csv);
-            }
-            std::cout << "wrote " << args->csv << "\n";
-            if (!args->noPlot) {
-              const std::string png = Sibling(args->csv, ".png");
-              std::string error;
-              if (reference::WritePlot(args->csv, png, &error))
-                std::cout << "wrote " << png << "\n";
-              else
-                std::cerr << "csgrt check: no plot: " << error << "\n";
-            }
-            const std::string raysPath = Sibling(args->csv, ".rays");
-            std::remove(raysPath.c_str());  // a file from an earlier run would mislead
-            if (!report.disagreements.empty()) {
-              std::ofstream rays(raysPath);
-              reference::WriteRays(report, rays);
-              std::cout << report.disagreements.size() << " disagreeing rays written to "
-                        << raysPath << "\n";
-            }
-            if (!report.PolyhedralAgrees()) {
-              std::cout << "FAIL: csgrt-polyhedral disagrees with nef\n";
-              return 1;
-            }
-            std::cout << "OK: csgrt-polyhedral agrees with nef on every ray\n";
-            return 0;
-          }};
+  return {
+      sub, [args, levels] {
+        args->check.levelsGiven = levels->count() > 0;
+        const Scene scene = LoadScene(args->scene, ToLoadOptions(args->sceneOptions));
+        WarnAboutUnreadSceneOptions(args->sceneOptions, scene, stderr);
+        if (!scene.root) throw InputError(args->scene, 0, 0, "the scene has no solid to check");
+        const reference::CheckReport report =
+            reference::RunCheck(*scene.root, args->check, &std::cerr);
+        reference::PrintTable(report, std::cout);
+        WriteFileAtomically(args->csv, [&](std::ostream& f) { reference::WriteCsv(report, f); });
+        std::cout << "wrote " << args->csv << "\n";
+        if (!args->noPlot) {
+          // A plot that cannot be drawn is an error: the user asked for it (--no-plot skips it).
+          const std::string png = Sibling(args->csv, ".png");
+          reference::DrawPlot(args->csv, png);
+          std::cout << "wrote " << png << "\n";
+        }
+        const std::string raysPath = Sibling(args->csv, ".rays");
+        std::remove(raysPath.c_str());  // a file from an earlier run would mislead
+        if (!report.disagreements.empty()) {
+          WriteFileAtomically(raysPath, [&](std::ostream& f) { reference::WriteRays(report, f); });
+          std::cout << report.disagreements.size() << " disagreeing rays written to " << raysPath
+                    << "\n";
+        }
+        if (!report.PolyhedralAgrees()) {
+          std::cout << "FAIL: csgrt-polyhedral disagrees with nef\n";
+          return 1;
+        }
+        std::cout << "OK: csgrt-polyhedral agrees with nef on every ray\n";
+        return 0;
+      }};
 }
 
 }  // namespace csgrt::cli

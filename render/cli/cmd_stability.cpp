@@ -2,11 +2,11 @@
 // suite (csg/stability) and prints one row per case. Exit 0 when every case meets its bound or
 // is a known failure still failing, 1 otherwise, 2 on bad options.
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <regex>
 
 #include "csg/base/input_error.h"
+#include "csg/base/output_file.h"
 #include "csg/stability/stability.h"
 #include "render/cli/cli.h"
 
@@ -34,15 +34,10 @@ Command AddStabilityCommand(CLI::App& app) {
             }
             if (results.empty()) throw InputError("--filter", 0, 0, "no case matches " + *filter);
             std::fputs(FormatStabilityTable(results).c_str(), stdout);
-            auto write = [](const std::string& path, auto&& emit) {
-              std::ofstream f(path);
-              if (!f) throw InputError(path, 0, 0, "cannot write");
-              emit(f);
-              if (!f) throw InputError(path, 0, 0, "write failed");
-            };
-            if (!csv->empty()) write(*csv, [&](std::ostream& f) { WriteStabilityCsv(results, f); });
+            if (!csv->empty())
+              WriteFileAtomically(*csv, [&](std::ostream& f) { WriteStabilityCsv(results, f); });
             if (!markdown->empty())
-              write(*markdown, [&](std::ostream& f) { f << FormatStabilityMarkdown(results); });
+              WriteFileAtomically(*markdown, FormatStabilityMarkdown(results));
             for (const StabilityResult& r : results)
               if (r.pass == r.knownFailure) return 1;  // unexpected failure, or a fixed known one
             return 0;

@@ -289,6 +289,23 @@ TEST_F(NothingLost, AFullDiskFailsEveryFormatAndKeepsTheEarlierImage) {
   EXPECT_TRUE(Listing(disk).empty());
 }
 
+// The other files csgrt writes go through the same path: stability's CSV and Markdown under a
+// file-size limit fail with status 2, the cause named, and keep the earlier files.
+TEST_F(NothingLost, AFileSizeLimitKeepsTheEarlierStabilityTables) {
+  fs::create_directories(dir_ / "tables");
+  for (const char* option : {"--csv", "--markdown"}) {
+    const fs::path out = dir_ / "tables" / (std::string("table") + option + ".txt");
+    const std::string earlier = std::string("an earlier table, not to be lost: ") + option;
+    std::ofstream(out, std::ios::binary) << earlier;
+    const int status = Run({"stability", "--filter", "^sphere", option, out.string()}, dir_, 512);
+    EXPECT_EQ(status, 2) << option << ": " << Stderr();
+    EXPECT_NE(Stderr().find(out.string() + ": cannot write: file too large"), std::string::npos)
+        << Stderr();
+    EXPECT_TRUE(Slurp(out) == earlier) << option << ": the earlier table was changed";
+    EXPECT_FALSE(HasTempFile(dir_ / "tables")) << option;
+  }
+}
+
 // Commands that write no image never load OpenImageIO, so a broken module does not stop them.
 TEST_F(NothingLost, CommandsWithoutImagesDoNotNeedTheImageModule) {
   ASSERT_EQ(setenv("CSGRT_IMAGE_MODULE", (dir_ / "no-such-module.so").c_str(), 1), 0);
