@@ -371,6 +371,9 @@ void SortCrossings(Mesh::Crossing* b, Mesh::Crossing* e) {
 
 uint64_t EdgeKey(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
 
+// A leaf's triangles share one box test; the triangle test is cheap next to a traversal step.
+constexpr int kTrianglesPerLeaf = 4;
+
 }  // namespace
 
 // ---- Construction
@@ -477,82 +480,28 @@ Mesh::Mesh(PolyMesh mesh) : mesh_(std::move(mesh)) {
   const Vec3 pad = Vec3::Constant(Gamma(4) * maxAbs_);
   bounds_ = Bounds3(bounds_.lo - pad, bounds_.hi + pad);
 
-  std::vector<Vec3> centroids(nt);
-  order_.resize(nt);
+  // The triangles' own boxes: the query pads them per ray (Traverse), since the rounding of the
+  // triangle test grows with the ray origin's distance too.
+  std::vector<Bounds3> boxes(nt);
   for (uint32_t i = 0; i < nt; ++i) {
     const auto& t = mesh_.triangles[i];
-    centroids[i] = (mesh_.vertices[t[0]] + mesh_.vertices[t[1]] + mesh_.vertices[t[2]]) / 3;
-    order_[i] = i;
+    boxes[i] = Bounds3(mesh_.vertices[t[0]], mesh_.vertices[t[1]]).Extend(mesh_.vertices[t[2]]);
   }
-  nodes_.reserve(2 * nt / 2 + 1);
-  Build(centroids, 0, uint32_t(nt), 0);
+  bvh_ = Bvh(boxes, kTrianglesPerLeaf);
 }
 
-// Median split on the widest centroid axis: depth <= log2(n) + 1, so a fixed stack suffices.
-uint32_t Mesh::Build(std::vector<Vec3>& centroids, uint32_t begin, uint32_t end, int depth) {
-  constexpr uint32_t kLeafSize = 4;
-  const uint32_t index = uint32_t(nodes_.size());
-  nodes_.emplace_back();
-  Bounds3 box, cbox;
-  for (uint32_t i = begin; i < end; ++i) {
-    const auto& t = mesh_.triangles[order_[i]];
-    for (uint32_t k : t) box.Extend(mesh_.vertices[k]);
-    cbox.Extend(centroids[order_[i]]);
-  }
-  nodes_[index].lo = box.lo;
-  nodes_[index].hi = box.hi;
-  if (end - begin <= kLeafSize) {
-    nodes_[index].first = begin;
-    nodes_[index].count = end - begin;
-    return index;
-  }
-  int axis = 0;
-  const Vec3 ext = cbox.Diagonal();
-  if (ext.y() > ext[axis]) axis = 1;
-  if (ext.z() > ext[axis]) axis = 2;
-  const uint32_t mid = begin + (end - begin) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&](uint32_t a, uint32_t b) { return centroids[a][axis] < centroids[b][axis]; });
-  Build(centroids, begin, mid, depth + 1);
-  const uint32_t right = Build(centroids, mid, end, depth + 1);
-  nodes_[index].first = right;
-  nodes_[index].count = 0;
-  return index;
-}
-
-// Visits every triangle whose box, padded conservatively, the ray's line touches within range.
 // The padding covers the rounding of the transformed vertices in CrossTriangle (a few ulps of
 // |v - o| <= maxAbs + |o|), so a crossing the triangle test reports is never culled here.
 template <class Sink>
 void Mesh::Traverse(const Ray& r, TRange range, Sink&& sink) const {
   const double pad = Gamma(8) * (maxAbs_ + r.o.cwiseAbs().maxCoeff());
-  const Vec3 inv = r.d.cwiseInverse();
-  auto touches = [&](const Node& n) {
-    double a = range.min, b = range.max;
-    for (int i = 0; i < 3; ++i) {
-      double tn = ((n.lo[i] - pad) - r.o[i]) * inv[i];
-      double tf = ((n.hi[i] + pad) - r.o[i]) * inv[i];
-      if (tn > tf) std::swap(tn, tf);
-      a = tn > a ? tn : a;  // NaN (0 * inf) never narrows
-      b = tf < b ? tf : b;
-      if (a > b) return false;
-    }
-    return true;
-  };
-  uint32_t stack[96];
-  int sp = 0;
-  if (!touches(nodes_[0])) return;
-  stack[sp++] = 0;
-  while (sp > 0) {
-    const Node& n = nodes_[stack[--sp]];
-    if (n.count > 0) {
-      for (uint32_t i = 0; i < n.count; ++i) sink(order_[n.first + i]);
-      continue;
-    }
-    const uint32_t self = uint32_t(&n - nodes_.data());
-    if (touches(nodes_[n.first])) stack[sp++] = n.first;
-    if (touches(nodes_[self + 1])) stack[sp++] = self + 1;
-  }
+  bvh_.Traverse(
+      r, &range,
+      [&](uint32_t i, double) {
+        sink(i);
+        return true;
+      },
+      pad);
 }
 
 namespace {

@@ -1,4 +1,5 @@
-// A closed triangle mesh as a solid: watertight ray/triangle tests in double, its own BVH, and
+// A closed triangle mesh as a solid: watertight ray/triangle tests in double, a BVH over its
+// triangles (the shared csg/base one, with conservative padding), and
 // spans from the signed crossings of the ray, where a ray through a shared edge or vertex counts
 // once (see the crossing rule in mesh.cpp).
 #pragma once
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "csg/base/bvh.h"
 #include "primitives/polymesh.h"
 #include "primitives/primitive.h"
 
@@ -53,27 +55,22 @@ class Mesh final : public Primitive {
   size_t ZeroAreaTriangles() const { return zeroArea_; }
   // True when the input was oriented inward and was flipped.
   bool Reoriented() const { return reoriented_; }
-  size_t BvhNodeCount() const { return nodes_.size(); }
+  size_t BvhNodeCount() const { return bvh_.NodeCount(); }
 
   // How many Spans/Contains calls (process-wide) met more crossings than the inline buffer holds
   // and used the heap: the one allocation path of a query. Tests check it stays 0.
   static uint64_t HeapFallbacks() { return heapFallbacks_.load(std::memory_order_relaxed); }
 
  private:
-  struct Node {
-    Vec3 lo, hi;
-    uint32_t first = 0;  // leaf: first index into order_; inner: index of the right child
-    uint32_t count = 0;  // leaf: triangle count; inner: 0 (left child follows this node)
-  };
+  // Visits every triangle whose box, padded by the rounding bound of the triangle test, the
+  // ray's line touches within range.
   template <class Sink>
   void Traverse(const Ray& r, TRange range, Sink&& sink) const;
-  uint32_t Build(std::vector<Vec3>& centroids, uint32_t begin, uint32_t end, int depth);
 
   PolyMesh mesh_;
   std::vector<Vec3> normals_;
   std::vector<std::array<uint32_t, 3>> neighbours_;  // across edge k (vertex k+1 to k+2)
-  std::vector<Node> nodes_;
-  std::vector<uint32_t> order_;
+  Bvh bvh_;                                          // over the triangles' boxes
   Bounds3 bounds_;
   double maxAbs_ = 0;  // largest |coordinate|: scales the BVH's conservative padding
   size_t dropped_ = 0, zeroArea_ = 0;

@@ -1,5 +1,7 @@
-// A bounding volume hierarchy over a set of boxes: the children of an n-ary CSG node, or the
-// triangles of a mesh. Queries list the items whose boxes a ray segment touches.
+// The bounding volume hierarchy, the one every ray query uses: over the children of an n-ary
+// CSG node, the triangles of a closed mesh, and the tree's surface leaves (lone triangles, open
+// meshes). Built by the surface area heuristic; queries list the items whose boxes a ray
+// segment touches, through the one slab test (Bounds3::IntersectP).
 #pragma once
 
 #include <cstdint>
@@ -11,6 +13,7 @@ namespace csgrt {
 
 class Bvh {
  public:
+  Bvh() = default;  // over no items: every query reports nothing
   // Items with non-finite boxes (unbounded solids) are never culled: every query reports them.
   explicit Bvh(const std::vector<Bounds3>& items, int maxLeafSize = 2);
 
@@ -21,9 +24,10 @@ class Bvh {
   size_t Query(const Ray& r, TRange range, std::vector<uint32_t>& out) const;
   // Visits the items whose boxes the ray touches within range, nearest box entry first where the
   // tree can tell. visit(index, tEnterBox) returns false to stop early. The range can be
-  // narrowed by the visitor through the pointer it receives (e.g. after a closest hit).
+  // narrowed by the visitor through the pointer it receives (e.g. after a closest hit). Every box
+  // is grown by pad on each side first (see Bounds3::IntersectP). No allocation.
   template <class Visit>
-  void Traverse(const Ray& r, TRange* range, Visit&& visit) const;
+  void Traverse(const Ray& r, TRange* range, Visit&& visit, double pad = 0) const;
 
   size_t NodeCount() const { return nodes_.size(); }
   // Levels from the root to the deepest leaf (at most 64 + log2 of the item count).
@@ -52,7 +56,7 @@ class Bvh {
 };
 
 template <class Visit>
-void Bvh::Traverse(const Ray& r, TRange* range, Visit&& visit) const {
+void Bvh::Traverse(const Ray& r, TRange* range, Visit&& visit, double pad) const {
   for (uint32_t u : unbounded_)
     if (!visit(u, range->min)) return;
   if (nodes_.empty()) return;
@@ -64,7 +68,7 @@ void Bvh::Traverse(const Ray& r, TRange* range, Visit&& visit) const {
   int sp = 0;
   double t0, t1;
   const Vec3 invDir = r.d.cwiseInverse();  // once per query, not per box
-  if (!nodes_[0].bounds.IntersectP(r, invDir, *range, &t0, &t1)) return;
+  if (!nodes_[0].bounds.IntersectP(r, invDir, *range, &t0, &t1, pad)) return;
   stack[sp++] = {0, t0};
   while (sp > 0) {
     const Entry e = stack[--sp];
@@ -78,8 +82,8 @@ void Bvh::Traverse(const Ray& r, TRange* range, Visit&& visit) const {
     // Push the far child first so the near one is visited first.
     const uint32_t left = e.node + 1, right = n.first;
     double la, lb, ra, rb;
-    const bool hl = nodes_[left].bounds.IntersectP(r, invDir, *range, &la, &lb);
-    const bool hr = nodes_[right].bounds.IntersectP(r, invDir, *range, &ra, &rb);
+    const bool hl = nodes_[left].bounds.IntersectP(r, invDir, *range, &la, &lb, pad);
+    const bool hr = nodes_[right].bounds.IntersectP(r, invDir, *range, &ra, &rb, pad);
     if (hl && hr) {
       if (la <= ra) {
         stack[sp++] = {right, ra};

@@ -14,29 +14,6 @@ double Bounds3::Scale() const {
   return s;
 }
 
-bool Bounds3::IntersectP(const Ray& r, TRange range, double* t0, double* t1) const {
-  double a = range.min, b = range.max;
-  for (int i = 0; i < 3; ++i) {
-    // Update the interval for the i-th slab. When d_i == 0 and the origin lies on a slab plane
-    // the product is 0 * inf = NaN; the comparisons below are written so a NaN never narrows.
-    const double inv = 1.0 / r.d[i];
-    double tNear = (lo[i] - r.o[i]) * inv;
-    double tFar = (hi[i] - r.o[i]) * inv;
-    if (tNear > tFar) std::swap(tNear, tFar);
-    // Conservative: widen both ends by their rounding (pbrt's 2 gamma(3)), relative to their
-    // magnitude so a negative t (hits behind an orthographic eye) widens too; by a factor, so
-    // an infinite end (d_i == 0, origin outside the slab) stays infinite rather than NaN.
-    tNear *= tNear > 0 ? 1 - 2 * Gamma(3) : 1 + 2 * Gamma(3);
-    tFar *= tFar > 0 ? 1 + 2 * Gamma(3) : 1 - 2 * Gamma(3);
-    a = tNear > a ? tNear : a;
-    b = tFar < b ? tFar : b;
-    if (a > b) return false;
-  }
-  if (t0) *t0 = a;
-  if (t1) *t1 = b;
-  return true;
-}
-
 std::string Bounds3::ToString() const {
   return "[" + csgrt::ToString(lo) + " .. " + csgrt::ToString(hi) + "]";
 }

@@ -80,23 +80,32 @@ struct Bounds3 {
   // Largest finite extent of the box or of its distance from the origin; a length scale for
   // scale-relative tolerances.
   double Scale() const;
-  // Slab test, conservative: the t-range is widened by pbrt's 2*gamma(3) so a ray grazing a face
-  // is never culled by rounding. Handles d_i == 0 (0 * inf is avoided) and infinite boxes.
-  // On a hit, narrows [t0, t1] to the part of range inside the box.
-  bool IntersectP(const Ray& r, TRange range, double* t0, double* t1) const;
-  // The same test with the ray's reciprocal direction precomputed (invDir = r.d.cwiseInverse(),
-  // the very quotients the test above forms), for loops over many boxes: equal results, no
-  // divisions.
-  // Written without branches (selects, min, max) for the BVH loops; the same operations in the
-  // same order as the test above. Once a > b no later axis can undo it, so one check at the end.
-  bool IntersectP(const Ray& r, const Vec3& invDir, TRange range, double* t0, double* t1) const {
+  // The slab test, the one every box query uses (nodes' bounds, the BVH, meshes). Conservative:
+  // the t-range is widened by pbrt's 2*gamma(3) so a ray grazing a face is never culled by
+  // rounding. Handles d_i == 0 (0 * inf is avoided) and infinite boxes. On a hit, narrows
+  // [t0, t1] to the part of range inside the box.
+  bool IntersectP(const Ray& r, TRange range, double* t0, double* t1) const {
+    return IntersectP(r, r.d.cwiseInverse(), range, t0, t1);
+  }
+  // The same test with the ray's reciprocal direction precomputed (invDir = r.d.cwiseInverse()),
+  // for loops over many boxes. pad grows the box by that much on every side first (a mesh's
+  // bound on the rounding of its own triangle test); pad = 0 is the box itself, exactly.
+  // Written without branches (selects, min, max) for the BVH loops. Once a > b no later axis can
+  // undo it (a only grows, b only shrinks), so one check at the end.
+  bool IntersectP(const Ray& r, const Vec3& invDir, TRange range, double* t0, double* t1,
+                  double pad = 0) const {
     double a = range.min, b = range.max;
     for (int i = 0; i < 3; ++i) {
-      const double tLo = (lo[i] - r.o[i]) * invDir[i];
-      const double tHi = (hi[i] - r.o[i]) * invDir[i];
-      const bool swap = tLo > tHi;  // false when either is NaN, as std::swap above is skipped
+      // When d_i == 0 and the origin lies on a slab plane the product is 0 * inf = NaN; the
+      // comparisons below are written so a NaN never narrows.
+      const double tLo = ((lo[i] - pad) - r.o[i]) * invDir[i];
+      const double tHi = ((hi[i] + pad) - r.o[i]) * invDir[i];
+      const bool swap = tLo > tHi;  // false when either is NaN
       double tNear = swap ? tHi : tLo;
       double tFar = swap ? tLo : tHi;
+      // Widen both ends by their rounding, relative to their magnitude so a negative t (hits
+      // behind an orthographic eye) widens too; by a factor, so an infinite end (d_i == 0,
+      // origin outside the slab) stays infinite rather than NaN.
       tNear *= tNear > 0 ? 1 - 2 * Gamma(3) : 1 + 2 * Gamma(3);
       tFar *= tFar > 0 ? 1 + 2 * Gamma(3) : 1 - 2 * Gamma(3);
       a = tNear > a ? tNear : a;
