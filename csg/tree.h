@@ -1,7 +1,9 @@
 // The compiled CSG tree: flat arrays of operator nodes and leaves, every leaf carrying its full
-// transform, every node its cached world bounds and, when it has many children, a BVH over them.
-// Built once from a Node tree; evaluated concurrently by any number of threads, each with its
-// own EvalScratch.
+// transform, every node its cached world bounds and, when it has many children, a BVH over them;
+// the surfaces (non-solid leaves) have one BVH of their own. Built once from a Node tree
+// (tree_compile.cpp); evaluated concurrently by any number of threads, each with its own
+// EvalScratch: spans (tree_evaluate.cpp), and first hits, shadows, surfaces and membership
+// (tree_query.cpp).
 #pragma once
 
 #include <cstdint>
@@ -94,8 +96,8 @@ class CsgTree {
   };
 
   CsgTree() = default;
-  // Throws std::invalid_argument when the tree is malformed (e.g. a surface used as an operand
-  // of an intersection or difference), naming the node's origin.
+  // Throws CompileError (csg/base/input_error.h) when the tree is malformed (e.g. a surface used
+  // as an operand of an intersection or difference), naming the node's origin.
   explicit CsgTree(const Node& root) : CsgTree(root, Options{}) {}
   CsgTree(const Node& root, const Options& options);
 
@@ -116,8 +118,16 @@ class CsgTree {
   // identifies itself), and over the whole line only when the window cannot decide.
   bool Occluded(const Ray& r, double tLight, uint32_t ownLeaf, EvalScratch& s,
                 Boundary* blocker = nullptr) const;
-  // Closest non-solid surface (triangle) hit in range; false if none.
+  // Closest non-solid surface (triangle) hit in range; false if none. On a tie the surface
+  // first in leaf order wins. A BVH over the surfaces' world bounds, nearest box first, the
+  // range narrowing at each hit: the cost grows with the log of the surfaces the ray can meet.
   bool SurfaceHit(const Ray& r, TRange range, double* t, uint32_t* leaf, uint32_t* face) const;
+  // The shadow test on the surfaces: whether a surface other than leaf ownLeaf crosses r at a t
+  // in (0, tLight) (a triangle is planar: a ray from a point on it never meets it again). Through
+  // the same BVH, stopping at the first such crossing, which goes to *blocker (some blocking
+  // surface, not necessarily the nearest).
+  bool SurfaceOccluded(const Ray& r, double tLight, uint32_t ownLeaf,
+                       Boundary* blocker = nullptr) const;
   // The point-membership oracle: the boolean of the leaves' Contains.
   bool Contains(const Vec3& p) const;
 
@@ -136,6 +146,12 @@ class CsgTree {
   std::string ToString() const;
 
  private:
+  friend class TreeCompiler;
+  // Subtrees up to this many levels are evaluated by recursion (a few hundred bytes of stack per
+  // level, well inside a worker thread's stack); taller ones, such as a right-nested difference
+  // chain A - (B - (C - ...)) which does not flatten, by an explicit stack.
+  static constexpr uint32_t kMaxRecursiveHeight = 512;
+
   struct OpNode {
     NodeKind kind;                  // kPrimitive: a leaf reference
     uint32_t leaf = 0;              // kPrimitive only
@@ -145,9 +161,6 @@ class CsgTree {
     uint32_t height = 1;       // levels in the subtree, this node included
   };
 
-  struct Operand;
-  int32_t Compile(const Operand& o, bool underSolidOp, size_t depth);
-  int32_t AddOperator(NodeKind kind, std::vector<int32_t> children);
   void Eval(int32_t node, const Ray& r, TRange range, SpanList& out, EvalScratch& s,
             size_t depth) const;
   // Subtracts node n's subtrahends from out (which holds the minuend's spans on entry).
@@ -162,14 +175,15 @@ class CsgTree {
   void EvalLeaf(uint32_t leaf, const Ray& r, TRange range, SpanList& out, EvalScratch& s) const;
   bool ContainsNode(int32_t node, const Vec3& p) const;
   // Eval and ContainsNode from the root without recursing through nodes taller than
-  // kMaxRecursiveHeight (tree.cpp): a right-nested chain 10^5 deep would overflow the stack.
+  // kMaxRecursiveHeight: a right-nested chain 10^5 deep would overflow the stack.
   void EvalRoot(const Ray& r, TRange range, SpanList& out, EvalScratch& s) const;
   void EvalTall(const Ray& r, TRange range, SpanList& out, EvalScratch& s) const;
   bool ContainsTall(const Vec3& p) const;
 
   std::vector<OpNode> nodes_;
   std::vector<CompiledLeaf> leaves_;
-  std::vector<uint32_t> surfaces_;  // leaf indices of non-solid leaves
+  std::vector<uint32_t> surfaces_;  // leaf indices of non-solid leaves, ascending
+  Bvh surfaceBvh_;                  // over surfaces_ (item i is leaf surfaces_[i])
   int32_t root_ = -1;
   Bounds3 bounds_;
   size_t depth_ = 0;

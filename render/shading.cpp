@@ -28,6 +28,16 @@ std::vector<uint32_t> SurfaceLeaves(const CsgTree& tree) {
   return ids;
 }
 
+ShadowResult TraceShadow(const CsgTree& tree, const Vec3& p, const Boundary& own,
+                         const Vec3& toLight, double tLight, TraceScratch& s) {
+  ++s.shadowRays;
+  ShadowResult res;
+  const Ray ray{p, toLight};
+  res.blocked = tree.Occluded(ray, tLight, own.leaf, s.eval, &res.blocker) ||
+                tree.SurfaceOccluded(ray, tLight, own.leaf, &res.blocker);
+  return res;
+}
+
 ShadowResult TraceShadow(const CsgTree& tree, const std::vector<uint32_t>& surfaceLeaves,
                          const Vec3& p, const Boundary& own, const Vec3& toLight, double tLight,
                          TraceScratch& s) {
@@ -62,7 +72,6 @@ Shader::Shader(const Scene& scene, const CsgTree& tree, bool shadows)
     : scene_(scene),
       tree_(tree),
       shadows_(shadows && !scene.lights.empty()),
-      surfaceLeaves_(SurfaceLeaves(tree)),
       defaultDiffuse_(Material{}.diffuse) {
   for (const Material& m : scene.materials) diffuse_.push_back(m.diffuse);
 }
@@ -91,8 +100,7 @@ Vec3 Shader::LightContribution(const Light& light, const Vec3& p, const Vec3& n,
   }
   const double cosine = n.dot(toLight.normalized());
   if (!(cosine > 0)) return Vec3::Zero();  // facing away: no shadow ray needed
-  if (shadows_ && TraceShadow(tree_, surfaceLeaves_, p, hit, toLight, tLight, s).blocked)
-    return Vec3::Zero();
+  if (shadows_ && TraceShadow(tree_, p, hit, toLight, tLight, s).blocked) return Vec3::Zero();
   return cosine * kd.cwiseProduct(radiance);
 }
 

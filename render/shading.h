@@ -52,6 +52,11 @@ struct ShadowResult {
   bool blocked = false;
   Boundary blocker;  // the first blocking boundary (for tests and debugging)
 };
+// The surfaces are tested through the tree's surface BVH (CsgTree::SurfaceOccluded).
+ShadowResult TraceShadow(const CsgTree& tree, const Vec3& p, const Boundary& own,
+                         const Vec3& toLight, double tLight, TraceScratch& s);
+// The same rule with the surfaces in surfaceLeaves tested one by one (a subset, or the loop the
+// BVH query equals).
 ShadowResult TraceShadow(const CsgTree& tree, const std::vector<uint32_t>& surfaceLeaves,
                          const Vec3& p, const Boundary& own, const Vec3& toLight, double tLight,
                          TraceScratch& s);
@@ -72,7 +77,6 @@ class Shader {
   const Scene& scene_;
   const CsgTree& tree_;
   bool shadows_;
-  std::vector<uint32_t> surfaceLeaves_;
   std::vector<Vec3> diffuse_;  // by material index
   Vec3 defaultDiffuse_;
 };

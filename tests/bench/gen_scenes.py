@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Writes the whole-render benchmark scenes, each as csgrt JSON and as an equivalent POV-Ray file.
+"""Writes the whole-render benchmark scenes, each as csgrt JSON and as an equivalent POV-Ray file,
+and the open-mesh scenes (MIT 6.837 format with an OBJ height field, for run_mesh_bench.py).
 
     python3 tests/bench/gen_scenes.py            # into tests/bench/scenes/ (checked in)
 
@@ -196,12 +197,74 @@ def union_of_spheres(count, seed):
                        light=dict(position=(7.5, 12, 9), intensity=270))
 
 
+def open_height_field(nx, nz):
+    # An open height field (no sides, no bottom: the OBJ reader makes it one triangle per face,
+    # lone surfaces) over the same rectangle at every resolution, so a finer one covers the same
+    # screen area, under a sphere that shadows it, seen by the same camera. Cells are 2 triangles.
+    name = "open_mesh_%d" % (2 * nx * nz)
+    os.makedirs(OUT, exist_ok=True)
+    x0, x1, z0, z1 = -2.0, 2.0, -2.5, 2.5
+
+    def height(x, z):
+        return 0.25 * math.sin(2.1 * x) * math.cos(1.7 * z) + 0.1 * math.sin(3.3 * x + 2.3 * z)
+
+    with open(os.path.join(OUT, name + ".obj"), "w") as f:
+        f.write("# An open height field, %d x %d cells, %d triangles (tests/bench/gen_scenes.py)\n"
+                % (nx, nz, 2 * nx * nz))
+        for j in range(nz + 1):
+            for i in range(nx + 1):
+                x = x0 + (x1 - x0) * i / nx
+                z = z0 + (z1 - z0) * j / nz
+                f.write("v %s %s %s\n" % (fmt(x), fmt(height(x, z)), fmt(z)))
+        for j in range(nz):
+            for i in range(nx):
+                a = j * (nx + 1) + i + 1  # OBJ indices start at 1
+                b, c, d = a + 1, a + nx + 2, a + nx + 1
+                f.write("f %d %d %d\nf %d %d %d\n" % (a, d, c, a, c, b))
+    with open(os.path.join(OUT, name + ".txt"), "w") as f:
+        f.write("""PerspectiveCamera {
+    center 0 2.9 3.5
+    direction 0 -0.6 -0.8
+    up 0 1 0
+    angle 50
+}
+
+Lights {
+    numLights 1
+    PointLight { position 2 6 3 color 1 1 1 attenuation 0 0 0.02 }
+}
+
+Background {
+    color 0.1 0.1 0.12
+    ambientLight 0.1 0.1 0.1
+}
+
+Materials {
+    numMaterials 2
+    Material { diffuseColor 0.8 0.75 0.65 }
+    Material { diffuseColor 0.9 0.45 0.1 }
+}
+
+Group {
+    numObjects 2
+    MaterialIndex 0
+    TriangleMesh { obj_file %s.obj }
+    MaterialIndex 1
+    Sphere { center 0.3 0.9 0.2 radius 0.5 }
+}
+""" % name)
+    return 2 * nx * nz
+
+
 def main():
     print("classic", classic())
     print("cube_minus_300_spheres", cube_minus_spheres(300, 300))
     print("cube_minus_3000_spheres", cube_minus_spheres(3000, 3000))
     print("menger_3", menger(3))
     print("union_10000_spheres", union_of_spheres(10000, 10000))
+    # The same field at 16x the triangles: 80 x 100 and 20 x 25 cells.
+    print("open_mesh_16000", open_height_field(80, 100))
+    print("open_mesh_1000", open_height_field(20, 25))
 
 
 if __name__ == "__main__":

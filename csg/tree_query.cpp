@@ -1,0 +1,380 @@
+#include <algorithm>
+#include <cmath>
+
+#include "csg/tree.h"
+
+// Queries on the compiled tree: the first visible boundary, the shadow test, the surfaces, and
+// point membership.
+
+namespace csgrt {
+
+namespace {
+
+// FirstHit on a difference with a BVH first subtracts within this fraction of the minuend's
+// extent from its entry, and widens the window fourfold until it holds a hit. (A speed choice
+// only: every window's answer is exact, since clipping commutes with the booleans.)
+constexpr double kFirstWindowFraction = 1.0 / 8;
+// Occluded first evaluates the shadow ray within t in [-h, tLight], h this fraction of the
+// scene's scale along the ray. (A speed choice only: a window that does not hold the own
+// crossing is widened to the whole line.)
+constexpr double kShadowWindowFraction = 1e-6;
+
+}  // namespace
+
+bool CsgTree::FirstIn(int32_t node, const Ray& r, TRange range, Boundary* b, EvalScratch& s,
+                      size_t depth) const {
+  const OpNode& n = nodes_[node];
+  switch (n.kind) {
+    case NodeKind::kPrimitive: {
+      ++s.counters.nodesVisited;
+      if (!n.bounds.IntersectP(r, s.invDir, range, nullptr, nullptr)) {
+        ++s.counters.boundsCulled;
+        return false;
+      }
+      SpanList& l = s.Push();
+      EvalLeaf(n.leaf, r, range, l, s);
+      const bool found = !l.empty();
+      if (found) *b = l.front().in;
+      s.Pop();
+      return found;
+    }
+
+    case NodeKind::kUnion: {
+      ++s.counters.nodesVisited;
+      if (!n.bounds.IntersectP(r, s.invDir, range, nullptr, nullptr)) {
+        ++s.counters.boundsCulled;
+        return false;
+      }
+      // The union's first in is its children's earliest first in; on a tie the child that comes
+      // first in Eval's order, the children's order, wins (Union and UnionAll prefer the
+      // earlier list). Each child is evaluated only up to the best hit so far: in index order,
+      // strictly before it; in a BVH's near-first order, up to it included (the next double up),
+      // for an earlier child that ties.
+      bool found = false;
+      uint32_t best = 0;
+      TRange window = range;
+      if (n.bvh) {
+        n.bvh->Traverse(r, &window, [&](uint32_t i, double) {
+          Boundary cb;
+          if (FirstIn(n.children[i], r, window, &cb, s, depth + 1) &&
+              (!found || cb.t < b->t || (cb.t == b->t && i < best))) {
+            *b = cb;
+            best = i;
+            found = true;
+            window.max = std::nextafter(cb.t, kInf);
+          }
+          return true;
+        });
+      } else {
+        for (uint32_t i = 0; i < n.children.size(); ++i) {
+          Boundary cb;
+          if (FirstIn(n.children[i], r, window, &cb, s, depth + 1) && (!found || cb.t < b->t)) {
+            *b = cb;
+            found = true;
+            window.max = cb.t;
+            if (window.max <= range.min) break;  // nothing can come before the start
+          }
+        }
+      }
+      return found;
+    }
+
+    case NodeKind::kIntersection: {
+      SpanList& l = s.Push();
+      Eval(node, r, range, l, s, depth);
+      const bool found = !l.empty();
+      if (found) *b = l.front().in;
+      s.Pop();
+      return found;
+    }
+
+    case NodeKind::kDifference: {
+      ++s.counters.nodesVisited;
+      if (!n.bounds.IntersectP(r, s.invDir, range, nullptr, nullptr)) {
+        ++s.counters.boundsCulled;
+        return false;
+      }
+      SpanList& minuend = s.Push();
+      SpanList& out = s.Push();
+      Eval(n.children[0], r, range, minuend, s, depth + 1);
+      bool found = false;
+      if (!minuend.empty()) {
+        const double lo = minuend.front().in.t, hi = minuend.back().out.t;
+        // (A n W) - B = (A - B) n W: a hit found inside window W is the first one. Windows
+        // follow each other (each starts where the last, empty, one ended), so a ray that
+        // finds nothing costs about one full evaluation.
+        double step = n.bvh ? (hi - lo) * kFirstWindowFraction : kInf;
+        if (!(step > 0)) step = kInf;  // an extent of a few subnormals: one window
+        double start = range.min, end = lo;
+        while (true) {
+          end += step;
+          const bool last = !(end < hi);
+          out = minuend;
+          out.Clip(TRange{start, last ? range.max : end});
+          Subtract(n, r, out, s, depth);
+          if (!out.empty()) {
+            if (out.front().in.t == start && start > range.min) {
+              // The result starts exactly where the window does: its real boundary there was
+              // clipped away. Evaluate from the range's start instead (rare: a measure-zero t).
+              out = minuend;
+              if (!last) out.Clip(TRange{range.min, end});
+              Subtract(n, r, out, s, depth);
+            }
+            *b = out.front().in;
+            found = true;
+            break;
+          }
+          if (last) break;
+          ++s.counters.windowRetries;
+          start = end;
+          step *= 4;
+        }
+      }
+      s.Pop(2);
+      return found;
+    }
+  }
+  return false;
+}
+
+bool CsgTree::FirstHit(const Ray& r, TRange range, Boundary* hit, EvalScratch& s) const {
+  ++s.counters.rays;
+  ++s.counters.firstHitRays;
+  if (root_ < 0 || !r.IsValid() || std::isnan(range.min) || std::isnan(range.max) || range.Empty())
+    return false;
+  s.invDir = r.d.cwiseInverse();
+  if (nodes_[root_].height > kMaxRecursiveHeight) {
+    // A tall tree: read full spans (what FirstIn always equals), without recursion.
+    SpanList& l = s.Push();
+    EvalTall(r, range, l, s);
+    bool found = false;
+    if (!l.empty() && (l.front().in.IsSurface() || l.front().out.IsSurface())) {
+      *hit = l.front().in.IsSurface() ? l.front().in : l.front().out;
+      found = true;
+    }
+    s.Pop();
+    return found;
+  }
+  Boundary b;
+  if (!FirstIn(root_, r, range, &b, s, 0)) return false;
+  if (b.IsSurface()) {
+    *hit = b;
+    return true;
+  }
+  // The ray starts inside the solid: the visible wall is the first span's out.
+  SpanList& l = s.Push();
+  Eval(root_, r, range, l, s, 0);
+  bool found = false;
+  if (!l.empty() && l.front().out.IsSurface()) {
+    *hit = l.front().out;
+    found = true;
+  }
+  s.Pop();
+  return found;
+}
+
+bool CsgTree::BlockedBy(const SpanList& l, double tLight, uint32_t ownLeaf, double halfWidth,
+                        bool* decided, Boundary* blocker) {
+  // The crossing of ownLeaf at the origin: its boundary nearest to t = 0.
+  const size_t nb = 2 * l.size();
+  size_t ownK = nb;
+  double ownDist = kInf;
+  for (size_t k = 0; k < nb; ++k) {
+    const Boundary& b = l.BoundaryAt(k);
+    if (b.leaf == ownLeaf && std::abs(b.t) < ownDist) {
+      ownDist = std::abs(b.t);
+      ownK = k;
+    }
+  }
+  // Within a window of half-width h, a crossing nearer than h is the nearest on the whole line.
+  *decided = ownDist < halfWidth;
+  if (!*decided) return false;
+  for (size_t k = 0; k < nb; ++k) {
+    const Boundary& b = l.BoundaryAt(k);
+    if (k != ownK && b.IsSurface() && b.t > 0 && b.t < tLight) {
+      if (blocker) *blocker = b;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool CsgTree::Occluded(const Ray& r, double tLight, uint32_t ownLeaf, EvalScratch& s,
+                       Boundary* blocker) const {
+  ++s.counters.rays;
+  ++s.counters.occludedRays;
+  if (root_ < 0 || !r.IsValid() || !(tLight > 0)) return false;
+  s.invDir = r.d.cwiseInverse();
+  SpanList& l = s.Push();
+  // The window's half-width in t: a small fraction of the scene's size (or of the ray's origin
+  // distance, for a point far outside the scene), in units of the ray's direction.
+  const double scale =
+      std::max(bounds_.IsFinite() ? bounds_.Scale() : 0.0, r.o.cwiseAbs().maxCoeff());
+  double h = kShadowWindowFraction * scale / r.d.norm();
+  if (!(h > 0) || !std::isfinite(h)) h = kInf;
+  bool decided = false, blocked = false;
+  if (h < kInf) {
+    EvalRoot(r, TRange{-h, tLight}, l, s);
+    blocked = BlockedBy(l, tLight, ownLeaf, h, &decided, blocker);
+  }
+  if (!decided) {
+    if (h < kInf) ++s.counters.windowRetries;
+    EvalRoot(r, TRange{-kInf, tLight}, l, s);
+    blocked = BlockedBy(l, tLight, ownLeaf, kInf, &decided, blocker);
+    if (!decided) {
+      // No crossing of ownLeaf anywhere: every surface boundary in (0, tLight) blocks.
+      blocked = false;
+      for (size_t k = 0; k < 2 * l.size() && !blocked; ++k) {
+        const Boundary& b = l.BoundaryAt(k);
+        if (b.IsSurface() && b.t > 0 && b.t < tLight) {
+          if (blocker) *blocker = b;
+          blocked = true;
+        }
+      }
+    }
+  }
+  s.Pop();
+  return blocked;
+}
+
+// Equal to a loop over the surfaces in leaf order that keeps a hit only when it is strictly
+// nearer than the best so far: the nearest hit, the first surface in leaf order on a tie. The
+// BVH meets them in another order, so a surface may still tie the best (the window reaches the
+// next double up) and wins when it comes first in leaf order (surfaces_ is ascending, so item
+// order is leaf order).
+bool CsgTree::SurfaceHit(const Ray& r, TRange range, double* t, uint32_t* leaf,
+                         uint32_t* face) const {
+  if (surfaces_.empty() || !r.IsValid()) return false;
+  const Vec3 invDir = r.d.cwiseInverse();
+  bool hit = false;
+  uint32_t best = 0;
+  TRange window = range;
+  surfaceBvh_.Traverse(r, &window, [&](uint32_t i, double) {
+    const CompiledLeaf& l = leaves_[surfaces_[i]];
+    if (!l.worldBounds.IntersectP(r, invDir, window, nullptr, nullptr)) return true;
+    double th;
+    uint32_t f;
+    if (l.primitive->Hit(l.identity ? r : l.objectFromWorld.Apply(r), window, &th, &f) &&
+        (!hit || th < *t || i < best)) {
+      *t = th;
+      *leaf = surfaces_[i];
+      *face = f;
+      best = i;
+      hit = true;
+      window.max = std::nextafter(th, kInf);  // Hit's range is open: th itself stays in
+    }
+    return true;
+  });
+  return hit;
+}
+
+bool CsgTree::SurfaceOccluded(const Ray& r, double tLight, uint32_t ownLeaf,
+                              Boundary* blocker) const {
+  if (surfaces_.empty() || !r.IsValid() || !(tLight > 0)) return false;
+  const Vec3 invDir = r.d.cwiseInverse();
+  const TRange segment{0, tLight};
+  TRange window = segment;
+  bool blocked = false;
+  surfaceBvh_.Traverse(r, &window, [&](uint32_t i, double) {
+    const uint32_t id = surfaces_[i];
+    if (id == ownLeaf) return true;
+    const CompiledLeaf& l = leaves_[id];
+    if (!l.worldBounds.IntersectP(r, invDir, segment, nullptr, nullptr)) return true;
+    double th;
+    uint32_t f;
+    if (l.primitive->Hit(l.identity ? r : l.objectFromWorld.Apply(r), segment, &th, &f) && th > 0 &&
+        th < tLight) {
+      if (blocker) *blocker = Boundary{th, id, f, false};
+      blocked = true;
+      return false;  // any blocker will do
+    }
+    return true;
+  });
+  return blocked;
+}
+
+bool CsgTree::ContainsNode(int32_t node, const Vec3& p) const {
+  const OpNode& n = nodes_[node];
+  if (!n.bounds.Contains(p) && n.bounds.IsFinite()) return false;
+  switch (n.kind) {
+    case NodeKind::kPrimitive: {
+      const CompiledLeaf& l = leaves_[n.leaf];
+      return l.primitive->Contains(l.identity ? p : l.objectFromWorld.Point(p));
+    }
+    case NodeKind::kUnion:
+      for (int32_t c : n.children)
+        if (ContainsNode(c, p)) return true;
+      return false;
+    case NodeKind::kIntersection:
+      for (int32_t c : n.children)
+        if (!ContainsNode(c, p)) return false;
+      return true;
+    case NodeKind::kDifference:
+      if (!ContainsNode(n.children[0], p)) return false;
+      for (size_t i = 1; i < n.children.size(); ++i)
+        if (ContainsNode(n.children[i], p)) return false;
+      return true;
+  }
+  return false;
+}
+
+bool CsgTree::Contains(const Vec3& p) const {
+  if (root_ < 0) return false;
+  return nodes_[root_].height > kMaxRecursiveHeight ? ContainsTall(p) : ContainsNode(root_, p);
+}
+
+// ContainsNode with an explicit stack through the nodes taller than kMaxRecursiveHeight,
+// stopping at the first child that decides, as ContainsNode does.
+bool CsgTree::ContainsTall(const Vec3& p) const {
+  struct Task {
+    int32_t node;
+    uint32_t next = 0;
+  };
+  std::vector<Task> tasks{Task{root_}};
+  bool value = false;     // the result of the task finished last
+  bool returned = false;  // value is for child tasks.back().next - 1
+  while (!tasks.empty()) {
+    Task& t = tasks.back();
+    const OpNode& n = nodes_[t.node];
+    if (t.next == 0 && !n.bounds.Contains(p) && n.bounds.IsFinite()) {
+      value = false;
+      tasks.pop_back();
+      returned = true;
+      continue;
+    }
+    if (returned) {
+      returned = false;
+      const uint32_t i = t.next - 1;
+      // A child that decides: a union's inside child, an intersection's outside one, a
+      // difference's outside minuend or inside subtrahend.
+      bool decided = false;
+      if (n.kind == NodeKind::kUnion && value) decided = true;
+      if (n.kind == NodeKind::kIntersection && !value) decided = true;
+      if (n.kind == NodeKind::kDifference && (i == 0 ? !value : value)) {
+        decided = true;
+        value = false;
+      }
+      if (decided) {
+        tasks.pop_back();
+        returned = true;
+        continue;
+      }
+    }
+    if (t.next == n.children.size()) {
+      value = n.kind != NodeKind::kUnion;  // no child decided
+      tasks.pop_back();
+      returned = true;
+      continue;
+    }
+    const int32_t c = n.children[t.next++];
+    if (nodes_[c].height <= kMaxRecursiveHeight) {
+      value = ContainsNode(c, p);
+      returned = true;
+    } else {
+      tasks.push_back(Task{c});  // t is not used after this
+    }
+  }
+  return value;
+}
+
+}  // namespace csgrt
