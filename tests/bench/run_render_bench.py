@@ -189,6 +189,14 @@ def main():
         spread = "\n".join(
             "| %s | %.3f .. %.3f | %.3f .. %.3f |" % (r["scene"], r["c_min"], r["c_max"],
                                                      r["p_min"], r["p_max"]) for r in rows)
+        # Keep the section run_mesh_bench.py keeps in the same file.
+        kept = ""
+        if os.path.exists(args.markdown):
+            with open(args.markdown) as f:
+                old = f.read()
+            a = old.find("<!-- open-mesh benchmark")
+            if a >= 0:
+                kept = "\n" + old[a:]
         with open(args.markdown, "w") as f:
             f.write("# Whole-render benchmark: csgrt vs POV-Ray\n\n")
             f.write("Measured %s on %s.\n\n" % (started.strftime("%Y-%m-%d %H:%M"), machine()))
@@ -209,6 +217,7 @@ def main():
             f.write("Reproduce: `python3 tests/bench/run_render_bench.py --csgrt build/csgrt "
                     "--runs %d --threads %d --markdown tests/bench/RESULTS.md` (scenes: "
                     "`python3 tests/bench/gen_scenes.py`).\n" % (args.runs, args.threads))
+            f.write(kept)
     return 0
 
 

@@ -144,5 +144,42 @@ TEST(Bvh, TraverseVisitsNearFirstAndStops) {
   EXPECT_EQ(visited, 5);
 }
 
+// A padded traversal (what a mesh uses for its rounding bound) reports exactly the items whose
+// boxes grown by pad the ray touches: the brute-force slab test on the grown boxes.
+TEST(Bvh, PaddedTraverseSeesBoxesGrownByThePad) {
+  std::mt19937_64 rng(4);
+  const std::vector<Bounds3> items = RandomBoxes(rng, 400);
+  const Bvh bvh(items, 4);
+  std::uniform_real_distribution<double> u(-1, 1);
+  size_t grownOnly = 0;
+  for (int k = 0; k < 500; ++k) {
+    const double ox = 5 * u(rng), oy = 5 * u(rng), oz = 5 * u(rng);
+    const double tx = u(rng), ty = u(rng), tz = u(rng);
+    const Ray r{Vec3(ox, oy, oz), Vec3(tx - ox, ty - oy, tz - oz)};  // towards the boxes
+    const double pad = k % 2 ? 0.05 : 0.3;
+    std::set<uint32_t> want, plain;
+    for (uint32_t i = 0; i < items.size(); ++i) {
+      const Vec3 g = Vec3::Constant(pad);
+      if (Bounds3(items[i].lo - g, items[i].hi + g)
+              .IntersectP(r, TRange{0, kInf}, nullptr, nullptr))
+        want.insert(i);
+      if (items[i].IntersectP(r, TRange{0, kInf}, nullptr, nullptr)) plain.insert(i);
+    }
+    std::set<uint32_t> got;
+    TRange range{0, kInf};
+    bvh.Traverse(
+        r, &range,
+        [&](uint32_t i, double) {
+          EXPECT_TRUE(got.insert(i).second) << "item " << i << " visited twice";
+          return true;
+        },
+        pad);
+    // Every item the grown box test wants is visited (leaf-mates may come along too).
+    for (uint32_t i : want) EXPECT_TRUE(got.count(i)) << "ray " << k << " missed item " << i;
+    grownOnly += want.size() - plain.size();
+  }
+  EXPECT_GT(grownOnly, 100u);  // the pad mattered
+}
+
 }  // namespace
 }  // namespace csgrt
