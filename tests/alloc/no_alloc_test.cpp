@@ -9,7 +9,9 @@
 
 #include "csg/tree.h"
 #include "primitives/box.h"
+#include "primitives/mesh.h"
 #include "primitives/sphere.h"
+#include "primitives/triangle.h"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -98,6 +100,66 @@ TEST(NoAllocation, FirstHitAndOccludedPerRayAfterWarmUp) {
     EXPECT_EQ(g_allocations.load() - before, 0) << n << " spheres";
     EXPECT_GT(blocked, 0u);
   }
+}
+
+// A closed mesh (a cube, its faces split in two) under an open height field of 2 * 40 * 40 lone
+// triangles: the mesh's spans and the surfaces' BVH queries allocate nothing once warm.
+TEST(NoAllocation, MeshAndSurfaceQueriesPerRayAfterWarmUp) {
+  PolyMesh cube;
+  for (int i = 0; i < 8; ++i)
+    cube.vertices.emplace_back(i & 1 ? 1.0 : -1.0, i & 2 ? 1.0 : -1.0, i & 4 ? 1.0 : -1.0);
+  cube.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                    {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  std::vector<NodePtr> kids;
+  kids.push_back(MakePrimitive(std::make_shared<Mesh>(std::move(cube))));
+  const int n = 40;
+  auto z = [](int i, int j) { return 2 + 0.2 * std::sin(0.5 * i) * std::cos(0.4 * j); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x0 = -2 + 4.0 * i / n, x1 = -2 + 4.0 * (i + 1) / n;
+      const double y0 = -2 + 4.0 * j / n, y1 = -2 + 4.0 * (j + 1) / n;
+      const Vec3 a(x0, y0, z(i, j)), b(x1, y0, z(i + 1, j)), c(x1, y1, z(i + 1, j + 1)),
+          d(x0, y1, z(i, j + 1));
+      kids.push_back(MakePrimitive(std::make_shared<Triangle>(a, b, c)));
+      kids.push_back(MakePrimitive(std::make_shared<Triangle>(a, c, d)));
+    }
+  NodePtr root = MakeUnion(std::move(kids));
+  CsgTree tree(*root);
+  ASSERT_EQ(tree.Stats().surfaces, size_t(2 * n * n));
+  EvalScratch scratch;
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1.8, 1.8);
+  std::vector<Ray> rays;
+  for (int i = 0; i < 20000; ++i) {
+    const double x = u(rng), y = u(rng), dx = 0.1 * u(rng), dy = 0.1 * u(rng);
+    rays.push_back(Ray{Vec3(x, y, 5), Vec3(dx, dy, -1)});
+  }
+  const Vec3 light(0.5, 0.3, -6);  // below: the field shadows the cube's bottom-facing hits
+  auto trace = [&] {
+    size_t hits = 0, blocked = 0;
+    for (const Ray& r : rays) {
+      Boundary b;
+      double t;
+      uint32_t leaf, face;
+      if (tree.SurfaceHit(r, TRange{0, kInf}, &t, &leaf, &face)) {
+        ++hits;
+        const Vec3 p = r.At(t);
+        blocked += tree.SurfaceOccluded(Ray{p, light - p}, 1, leaf, &b);
+      }
+      if (tree.FirstHit(Ray{r.o - Vec3(0, 0, 10), -r.d}, TRange{-kInf, kInf}, &b, scratch)) {
+        const Vec3 p = (Ray{r.o - Vec3(0, 0, 10), -r.d}).At(b.t);
+        blocked += tree.SurfaceOccluded(Ray{p, Vec3(0, 0, 1)}, kInf, b.leaf);
+      }
+    }
+    return std::make_pair(hits, blocked);
+  };
+  trace();  // warm-up
+  const long before = g_allocations.load();
+  const auto [hits, blocked] = trace();
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(hits, 10000u);
+  EXPECT_GT(blocked, 1000u);
+  EXPECT_EQ(Mesh::HeapFallbacks(), 0u);
 }
 
 }  // namespace
