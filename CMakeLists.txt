@@ -53,7 +53,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 file(GLOB CSGRT_BASE_SOURCES CONFIGURE_DEPENDS csg/base/*.cpp)
 add_library(csgrt_base STATIC ${CSGRT_BASE_SOURCES})
 # primitives/: one file pair per solid; each answers spans along a ray in its own object space.
-file(GLOB CSGRT_PRIMITIVE_SOURCES CONFIGURE_DEPENDS primitives/*.cpp)
+file(GLOB CSGRT_PRIMITIVE_SOURCES CONFIGURE_DEPENDS primitives/*.cpp primitives/profile/*.cpp)
 add_library(csgrt_primitives STATIC ${CSGRT_PRIMITIVE_SOURCES})
 # csg/: the Node tree readers build and the compiled tree rays are evaluated against.
 file(GLOB CSGRT_TREE_SOURCES CONFIGURE_DEPENDS csg/*.cpp)

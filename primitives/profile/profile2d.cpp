@@ -1,0 +1,425 @@
+#include "primitives/profile/profile2d.h"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace csgrt {
+
+struct Profile2D::Data {
+  enum Op : uint8_t { kLeaf, kUnion, kIntersection, kDifference };
+  struct Node {
+    Op op;
+    uint32_t leaf = 0;  // kLeaf only
+    std::vector<uint32_t> children;
+    Bounds2 bounds;
+  };
+  struct Leaf {
+    ProfileElement::Kind kind;
+    uint32_t first, count;  // element range
+  };
+  std::vector<Node> nodes;  // children before parents; the root is last
+  std::vector<Leaf> leaves;
+  std::vector<ProfileElement> elements;
+  int depth = 1;  // nodes on the longest root-to-leaf path
+};
+
+namespace {
+
+using Data = Profile2D::Data;
+
+double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// An ellipse's extent around its centre along each axis: |row i of M|.
+Vec2 EllipseExtent(const Mat2& m) {
+  return Vec2(std::hypot(m(0, 0), m(0, 1)), std::hypot(m(1, 0), m(1, 1)));
+}
+
+Bounds2 ElementBounds(const ProfileElement& e) {
+  Bounds2 b;
+  if (e.kind == ProfileElement::kSegment) {
+    b.Extend(e.a).Extend(e.b);
+  } else {
+    // Padded by a few roundings of the extent, so the box never cuts the curve.
+    const Vec2 ext = EllipseExtent(e.m) * (1 + 8 * kMachineEpsilon);
+    b.Extend(Vec2(e.c - ext)).Extend(Vec2(e.c + ext));
+  }
+  return b;
+}
+
+void ComputeBounds(Data& d, uint32_t n) {
+  Data::Node& node = d.nodes[n];
+  Bounds2 b;
+  if (node.op == Data::kLeaf) {
+    const Data::Leaf& l = d.leaves[node.leaf];
+    for (uint32_t i = 0; i < l.count; ++i) b.Extend(ElementBounds(d.elements[l.first + i]));
+  } else if (node.op == Data::kUnion) {
+    for (uint32_t c : node.children) b.Extend(d.nodes[c].bounds);
+  } else if (node.op == Data::kDifference) {
+    b = d.nodes[node.children[0]].bounds;
+  } else {
+    b = d.nodes[node.children[0]].bounds;
+    for (uint32_t c : node.children) {
+      b.lo = b.lo.cwiseMax(d.nodes[c].bounds.lo);
+      b.hi = b.hi.cwiseMin(d.nodes[c].bounds.hi);
+    }
+  }
+  node.bounds = b;
+}
+
+std::shared_ptr<Data> LeafData(ProfileElement::Kind kind, std::vector<ProfileElement> elements) {
+  auto d = std::make_shared<Data>();
+  for (ProfileElement& e : elements) e.leaf = 0;
+  d->elements = std::move(elements);
+  d->leaves.push_back(Data::Leaf{kind, 0, uint32_t(d->elements.size())});
+  d->nodes.push_back(Data::Node{Data::kLeaf, 0, {}, {}});
+  ComputeBounds(*d, 0);
+  return d;
+}
+
+void CheckEllipseMap(const Mat2& m, const char* what) {
+  const double det = m.determinant();
+  if (!m.allFinite() || !std::isfinite(det) || det == 0)
+    throw std::invalid_argument(std::string("profile: ") + what +
+                                " map must be finite and invertible");
+  const Mat2 inv = m.inverse();
+  if (!inv.allFinite())
+    throw std::invalid_argument(std::string("profile: ") + what + " map is too close to singular");
+}
+
+// Scratch per thread: the span lists of the tree's levels and a line's crossings. Thread-local
+// so Spans stays const and thread-safe, and allocates only while a thread warms up.
+struct EvalScratch2 {
+  std::vector<SpanList> pool;
+};
+thread_local EvalScratch2 tEval;
+thread_local std::vector<std::pair<double, uint32_t>> tCrossings;
+
+struct EvalCtx {
+  const Data* d;
+  Profile2D::LeafSpansFn fn;
+  const void* ctx;
+};
+
+void EvalNode(const EvalCtx& e, uint32_t n, SpanList& out, size_t level) {
+  const Data::Node& node = e.d->nodes[n];
+  if (node.op == Data::kLeaf) {
+    e.fn(e.ctx, node.leaf, out);
+    return;
+  }
+  SpanList& tmp = tEval.pool[2 * level];
+  SpanList& acc = tEval.pool[2 * level + 1];
+  EvalNode(e, node.children[0], out, level + 1);
+  for (size_t i = 1; i < node.children.size(); ++i) {
+    // An empty intersection or minuend stays empty: the rest is not evaluated.
+    if (out.empty() && node.op != Data::kUnion) return;
+    EvalNode(e, node.children[i], tmp, level + 1);
+    if (node.op == Data::kUnion)
+      csgrt::Union(out, tmp, acc);
+    else if (node.op == Data::kIntersection)
+      csgrt::Intersection(out, tmp, acc);
+    else
+      csgrt::Difference(out, tmp, acc);
+    std::swap(out, acc);
+  }
+}
+
+bool ContainsNode(const Data& d, uint32_t n, const Vec2& p) {
+  const Data::Node& node = d.nodes[n];
+  if (node.op == Data::kLeaf) {
+    const Data::Leaf& l = d.leaves[node.leaf];
+    if (l.kind == ProfileElement::kEllipse) {
+      const ProfileElement& el = d.elements[l.first];
+      return (el.inv * (p - el.c)).squaredNorm() <= 1;
+    }
+    // Even-odd: the parity of the edges crossed by the ray from p towards +x (half-open in y).
+    bool inside = false;
+    for (uint32_t i = 0; i < l.count; ++i) {
+      const ProfileElement& el = d.elements[l.first + i];
+      const Vec2 &a = el.a, &b = el.b;
+      if ((a.y() > p.y()) == (b.y() > p.y())) continue;
+      const double x = a.x() + (p.y() - a.y()) / (b.y() - a.y()) * (b.x() - a.x());
+      if (x > p.x()) inside = !inside;
+    }
+    return inside;
+  }
+  if (node.op == Data::kUnion) {
+    for (uint32_t c : node.children)
+      if (ContainsNode(d, c, p)) return true;
+    return false;
+  }
+  if (node.op == Data::kIntersection) {
+    for (uint32_t c : node.children)
+      if (!ContainsNode(d, c, p)) return false;
+    return true;
+  }
+  if (!ContainsNode(d, node.children[0], p)) return false;
+  for (size_t i = 1; i < node.children.size(); ++i)
+    if (ContainsNode(d, node.children[i], p)) return false;
+  return true;
+}
+
+Profile2D::Data::Op OpOf(int k) { return static_cast<Data::Op>(k); }
+
+void DescribeNode(const Data& d, uint32_t n, std::ostringstream& s) {
+  const Data::Node& node = d.nodes[n];
+  if (node.op == Data::kLeaf) {
+    const Data::Leaf& l = d.leaves[node.leaf];
+    if (l.kind == ProfileElement::kEllipse) {
+      const ProfileElement& e = d.elements[l.first];
+      s << "ellipse{c (" << e.c.x() << ", " << e.c.y() << "), m [" << e.m(0, 0) << " " << e.m(0, 1)
+        << "; " << e.m(1, 0) << " " << e.m(1, 1) << "]}";
+    } else {
+      s << "polygon{" << l.count << " edges}";
+    }
+    return;
+  }
+  static const char* const kNames[] = {"", "union", "intersection", "difference"};
+  s << kNames[node.op] << "(";
+  for (size_t i = 0; i < node.children.size(); ++i) {
+    if (i) s << ", ";
+    DescribeNode(d, node.children[i], s);
+  }
+  s << ")";
+}
+
+}  // namespace
+
+Profile2D Profile2D::Polygon(const std::vector<std::vector<Vec2>>& paths) {
+  if (paths.empty()) throw std::invalid_argument("polygon: needs at least one path");
+  std::vector<ProfileElement> edges;
+  for (const auto& path : paths) {
+    if (path.size() < 3) throw std::invalid_argument("polygon: every path needs at least 3 points");
+    for (size_t i = 0; i < path.size(); ++i) {
+      const Vec2& a = path[i];
+      const Vec2& b = path[(i + 1) % path.size()];
+      if (!a.allFinite()) throw std::invalid_argument("polygon: points must be finite");
+      // A repeated point is an edge of zero length: it bounds nothing.
+      if (a == b) continue;
+      ProfileElement e{ProfileElement::kSegment, a, b, Vec2::Zero(), Mat2::Zero(), Mat2::Zero(), 0};
+      edges.push_back(e);
+    }
+  }
+  return Profile2D(LeafData(ProfileElement::kSegment, std::move(edges)));
+}
+
+Profile2D Profile2D::Rectangle(const Vec2& lo, const Vec2& hi) {
+  if (!lo.allFinite() || !hi.allFinite() || !(lo.x() < hi.x()) || !(lo.y() < hi.y()))
+    throw std::invalid_argument("rectangle: corners must be finite with lo < hi");
+  return Polygon({{lo, Vec2(hi.x(), lo.y()), hi, Vec2(lo.x(), hi.y())}});
+}
+
+Profile2D Profile2D::Ellipse(const Vec2& c, const Mat2& m) {
+  if (!c.allFinite()) throw std::invalid_argument("ellipse: the centre must be finite");
+  CheckEllipseMap(m, "ellipse");
+  ProfileElement e{ProfileElement::kEllipse, Vec2::Zero(), Vec2::Zero(), c, m, m.inverse(), 0};
+  return Profile2D(LeafData(ProfileElement::kEllipse, {e}));
+}
+
+Profile2D Profile2D::Circle(const Vec2& c, double r) {
+  if (!std::isfinite(r) || !(r > 0))
+    throw std::invalid_argument("circle: the radius must be positive and finite");
+  return Ellipse(c, r * Mat2::Identity());
+}
+
+namespace {
+
+Profile2D::Data Combine(int op, const std::vector<std::shared_ptr<const Data>>& parts) {
+  Data d;
+  std::vector<uint32_t> roots;
+  for (const auto& p : parts) {
+    const uint32_t nodeBase = uint32_t(d.nodes.size());
+    const uint32_t leafBase = uint32_t(d.leaves.size());
+    const uint32_t elementBase = uint32_t(d.elements.size());
+    for (ProfileElement e : p->elements) {
+      e.leaf += leafBase;
+      d.elements.push_back(e);
+    }
+    for (Data::Leaf l : p->leaves) {
+      l.first += elementBase;
+      d.leaves.push_back(l);
+    }
+    for (Data::Node n : p->nodes) {
+      if (n.op == Data::kLeaf) n.leaf += leafBase;
+      for (uint32_t& c : n.children) c += nodeBase;
+      d.nodes.push_back(std::move(n));
+    }
+    roots.push_back(uint32_t(d.nodes.size() - 1));
+    d.depth = std::max(d.depth, p->depth + 1);
+  }
+  d.nodes.push_back(Data::Node{OpOf(op), 0, roots, {}});
+  ComputeBounds(d, uint32_t(d.nodes.size() - 1));
+  return d;
+}
+
+}  // namespace
+
+#define CSGRT_PROFILE_BOOLEAN(NAME, OP)                                                    \
+  Profile2D Profile2D::NAME(const std::vector<Profile2D>& parts) {                         \
+    if (parts.empty()) throw std::invalid_argument("profile " #NAME ": needs an operand"); \
+    if (parts.size() == 1) return parts[0];                                                \
+    std::vector<std::shared_ptr<const Data>> datas;                                        \
+    for (const Profile2D& p : parts) datas.push_back(p.data_);                             \
+    return Profile2D(std::make_shared<Data>(Combine(Data::OP, datas)));                    \
+  }
+CSGRT_PROFILE_BOOLEAN(Union, kUnion)
+CSGRT_PROFILE_BOOLEAN(Intersection, kIntersection)
+CSGRT_PROFILE_BOOLEAN(Difference, kDifference)
+#undef CSGRT_PROFILE_BOOLEAN
+
+Profile2D Profile2D::Transformed(const Mat2& a, const Vec2& b) const {
+  if (!b.allFinite()) throw std::invalid_argument("profile transform: offset must be finite");
+  CheckEllipseMap(a, "transform");
+  auto d = std::make_shared<Data>(*data_);
+  for (ProfileElement& e : d->elements) {
+    if (e.kind == ProfileElement::kSegment) {
+      e.a = a * e.a + b;
+      e.b = a * e.b + b;
+      if (!e.a.allFinite() || !e.b.allFinite())
+        throw std::invalid_argument("profile transform: a point overflows");
+    } else {
+      e.c = a * e.c + b;
+      e.m = a * e.m;
+      CheckEllipseMap(e.m, "transformed ellipse");
+      e.inv = e.m.inverse();
+    }
+  }
+  for (uint32_t n = 0; n < d->nodes.size(); ++n) ComputeBounds(*d, n);
+  return Profile2D(d);
+}
+
+void Profile2D::Evaluate(LeafSpansFn leafSpans, const void* ctx, SpanList& out) const {
+  const size_t need = 2 * size_t(data_->depth);
+  if (tEval.pool.size() < need) tEval.pool.resize(need);
+  EvalNode(EvalCtx{data_.get(), leafSpans, ctx}, uint32_t(data_->nodes.size() - 1), out, 0);
+}
+
+size_t Profile2D::LeafCount() const { return data_->leaves.size(); }
+
+void Profile2D::LeafElements(uint32_t leaf, uint32_t* first, uint32_t* count) const {
+  *first = data_->leaves[leaf].first;
+  *count = data_->leaves[leaf].count;
+}
+
+void Profile2D::LeafLineSpans(uint32_t leaf, const Vec2& o, const Vec2& d, SpanList& out) const {
+  out.clear();
+  const Data::Leaf& l = data_->leaves[leaf];
+  const double dd = d.squaredNorm();
+  if (l.kind == ProfileElement::kEllipse) {
+    // In the unit circle's frame: |p + w d'|^2 = 1, solved from the closest approach to the
+    // centre, where it is w = w0 +- sqrt((1 - |p|)(1 + |p|)) / |d'| with no cancellation.
+    const ProfileElement& e = data_->elements[l.first];
+    const Vec2 oc = e.inv * (o - e.c);
+    const Vec2 dc = e.inv * d;
+    const double d2 = dc.squaredNorm();
+    if (!(d2 > 0)) return;
+    const double w0 = -oc.dot(dc) / d2;
+    const double p = (oc + w0 * dc).norm();
+    const double h2 = (1 - p) * (1 + p);
+    if (!(h2 > 0)) return;  // a miss or a tangent touch
+    const double h = std::sqrt(h2 / d2);
+    out.Append(Boundary{w0 - h, 0, l.first}, Boundary{w0 + h, 0, l.first});
+    return;
+  }
+  // A polygon: the parity of edge crossings. Each vertex's side of the line is computed from
+  // its own coordinates only, so the two edges at a vertex agree on it and the count is even;
+  // a vertex exactly on the line counts as the positive side (a symbolic shift of the line),
+  // and an edge along the line crosses nothing.
+  auto& crossings = tCrossings;
+  crossings.clear();
+  for (uint32_t i = 0; i < l.count; ++i) {
+    const ProfileElement& e = data_->elements[l.first + i];
+    const Vec2 ao = e.a - o, bo = e.b - o;
+    const double sa = Cross(d, ao), sb = Cross(d, bo);
+    if ((sa >= 0) == (sb >= 0)) continue;
+    const double pa = ao.dot(d), pb = bo.dot(d);
+    double w;
+    if (sa == 0)
+      w = pa;
+    else if (sb == 0)
+      w = pb;
+    else
+      w = pa + (pb - pa) * (sa / (sa - sb));
+    crossings.emplace_back(w / dd, l.first + i);
+  }
+  std::sort(crossings.begin(), crossings.end());
+  for (size_t i = 0; i + 1 < crossings.size(); i += 2)
+    out.Append(Boundary{crossings[i].first, 0, crossings[i].second},
+               Boundary{crossings[i + 1].first, 0, crossings[i + 1].second});
+}
+
+namespace {
+
+struct LineCtx {
+  const Profile2D* p;
+  Vec2 o, d;
+};
+
+void LineLeaf(const void* ctx, uint32_t leaf, SpanList& out) {
+  const LineCtx& c = *static_cast<const LineCtx*>(ctx);
+  c.p->LeafLineSpans(leaf, c.o, c.d, out);
+}
+
+}  // namespace
+
+void Profile2D::Spans(const Vec2& o, const Vec2& d, uint32_t leaf, SpanList& out) const {
+  out.clear();
+  if (!o.allFinite() || !d.allFinite()) return;
+  const double dd = d.squaredNorm();
+  if (!(dd > 0)) {
+    if (Contains(o)) out.push_back(Span{Boundary{-kInf}, Boundary{kInf}});
+    return;
+  }
+  const Bounds2 b = Bounds();
+  if (b.Empty()) return;
+  // Crossings are computed from the line's closest approach to the region's centre, so their
+  // coordinates stay of the region's size however far o is.
+  const double s0 = (b.Center() - o).dot(d) / dd;
+  const LineCtx ctx{this, o + s0 * d, d};
+  Evaluate(LineLeaf, &ctx, out);
+  for (Span& sp : out) {
+    for (Boundary* bd : {&sp.in, &sp.out}) {
+      bd->t += s0;
+      if (!bd->IsSurface()) continue;
+      const uint32_t e = bd->face;
+      const double dn = ElementNormal(ctx.o + (bd->t - s0) * d, e).dot(d);
+      const bool flip = bd == &sp.in ? dn > 0 : dn < 0;
+      bd->leaf = leaf;
+      bd->face = 2 * e + (flip ? 1 : 0);
+      bd->flipped = false;
+    }
+  }
+}
+
+bool Profile2D::Contains(const Vec2& p) const {
+  return ContainsNode(*data_, uint32_t(data_->nodes.size() - 1), p);
+}
+
+Bounds2 Profile2D::Bounds() const { return data_->nodes.back().bounds; }
+
+Vec2 Profile2D::ElementNormal(const Vec2& p, uint32_t element) const {
+  const ProfileElement& e = data_->elements[element];
+  if (e.kind == ProfileElement::kSegment) {
+    const Vec2 t = e.b - e.a;
+    return Vec2(t.y(), -t.x());
+  }
+  return e.inv.transpose() * (e.inv * (p - e.c));
+}
+
+Vec2 Profile2D::Normal(const Vec2& p, uint32_t face) const {
+  const Vec2 n = ElementNormal(p, face >> 1);
+  return (face & 1) ? Vec2(-n) : n;
+}
+
+size_t Profile2D::ElementCount() const { return data_->elements.size(); }
+const ProfileElement& Profile2D::Element(uint32_t e) const { return data_->elements[e]; }
+
+std::string Profile2D::ToString() const {
+  std::ostringstream s;
+  s.precision(17);
+  DescribeNode(*data_, uint32_t(data_->nodes.size() - 1), s);
+  return s.str();
+}
+
+}  // namespace csgrt
