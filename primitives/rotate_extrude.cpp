@@ -1,0 +1,360 @@
+#include "primitives/rotate_extrude.h"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+#include "primitives/local_frame.h"
+#include "primitives/polynomial.h"
+
+namespace csgrt {
+
+namespace {
+
+// sin and cos of an angle in degrees, exact at the multiples of 90 (so a quarter or half
+// revolution bounds its wedge by exact coordinate planes).
+void SinCosDegrees(double deg, double* s, double* c) {
+  double r = std::fmod(deg, 360.0);
+  if (r < 0) r += 360;
+  if (r == 0) {
+    *s = 0, *c = 1;
+  } else if (r == 90) {
+    *s = 1, *c = 0;
+  } else if (r == 180) {
+    *s = 0, *c = -1;
+  } else if (r == 270) {
+    *s = -1, *c = 0;
+  } else {
+    *s = std::sin(r * kPi / 180);
+    *c = std::cos(r * kPi / 180);
+  }
+}
+
+// The spans of the half-space n . p <= 0 along a ray, its plane tagged `face`.
+void HalfSpaceSpans(const Vec3& n, const Ray& r, uint32_t leaf, uint32_t face, SpanList& out) {
+  out.clear();
+  const double no = n.dot(r.o), nd = n.dot(r.d);
+  if (nd == 0) {
+    if (no < 0) out.push_back(Span{Boundary{-kInf}, Boundary{kInf}});
+    return;
+  }
+  const double t = -no / nd;
+  if (nd > 0)
+    out.push_back(Span{Boundary{-kInf}, Boundary{t, leaf, face}});
+  else
+    out.push_back(Span{Boundary{t, leaf, face}, Boundary{kInf}});
+}
+
+// Products of polynomials given by ascending coefficients.
+template <int N, int M>
+void PolyMul(const double (&a)[N], const double (&b)[M], double (&c)[N + M - 1]) {
+  for (int i = 0; i < N + M - 1; ++i) c[i] = 0;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < M; ++j) c[i + j] += a[i] * b[j];
+}
+
+thread_local std::vector<std::pair<double, uint32_t>> tCrossings;
+thread_local SpanList tRevolved, tH0, tH1, tWedge;
+
+}  // namespace
+
+// The ray's trace in the (r, z) half-plane: r(u)^2 = m^2 + a u^2, z(u) = z0 + dz u.
+struct RotateExtrude::Trace {
+  const Profile2D* profile;
+  double m, a, z0, dz;
+
+  double R(double u) const { return std::sqrt(m * m + a * u * u); }
+
+  // u at the trace's point (r, z) (which must lie on it): from z, or from r with z's sign when
+  // that is better conditioned (a nearly horizontal ray, far from its fold at u = 0).
+  double UAt(double r, double z) const {
+    const double uz = (z - z0) / dz;
+    if (a > 0 && a * std::abs(uz) > r * std::abs(dz)) {
+      const double ur = std::sqrt(std::max(0.0, (r - m) * (r + m)) / a);
+      return std::copysign(ur, uz);
+    }
+    return uz;
+  }
+
+  void PolygonLeaf(uint32_t first, uint32_t count, SpanList& out) const {
+    auto& crossings = tCrossings;
+    crossings.clear();
+    for (uint32_t i = 0; i < count; ++i) {
+      const ProfileElement& e = profile->Element(first + i);
+      const double ra = e.a.x(), za = e.a.y(), rb = e.b.x(), zb = e.b.y();
+      // An edge on the axis is never crossed: the trace only touches the axis.
+      if (ra == 0 && rb == 0) continue;
+      if (dz == 0) {
+        // A horizontal ray: the trace is the half-line z = z0, r >= m, run in and out again.
+        const bool pa = za - z0 >= 0, pb = zb - z0 >= 0;
+        if (pa == pb) continue;
+        const double lambda = (z0 - za) / (zb - za);
+        const double r = ra + lambda * (rb - ra);
+        const double h2 = (r - m) * (r + m);
+        if (!(h2 > 0)) continue;
+        const double h = std::sqrt(h2 / a);
+        crossings.emplace_back(-h, first + i);
+        crossings.emplace_back(h, first + i);
+        continue;
+      }
+      // G(r, z) = dz^2 (r - m)(r + m) - a (z - z0)^2 is positive right of the branch (larger r).
+      const double dz2 = dz * dz;
+      const double wa = za - z0, wb = zb - z0;
+      const double ga = dz2 * (ra - m) * (ra + m) - a * wa * wa;
+      const double gb = dz2 * (rb - m) * (rb + m) - a * wb * wb;
+      // A vertex on the branch counts as left of it: the branch is shifted symbolically to larger
+      // r, so a ray along the axis sees a profile's axis edge from inside the half-plane.
+      const bool pa = ga > 0, pb = gb > 0;
+      const double dr = rb - ra, dzE = zb - za;
+      // g(lambda) = G(a + lambda (b - a)) = A2 lambda^2 + A1 lambda + A0.
+      const double A2 = dz2 * dr * dr - a * dzE * dzE;
+      const double A1 = 2 * (dz2 * ra * dr - a * wa * dzE);
+      const double A0 = ga;
+      double roots[2];
+      int n = 0;
+      const double disc = A1 * A1 - 4 * A2 * A0;
+      auto stable = [&](double* r0, double* r1) {
+        if (A2 == 0) {
+          *r0 = *r1 = -A0 / A1;
+          return;
+        }
+        const double sq = std::sqrt(std::max(0.0, disc));
+        const double q = -0.5 * (A1 + std::copysign(sq, A1));
+        *r0 = q / A2;
+        *r1 = q != 0 ? A0 / q : *r0;
+        if (*r0 > *r1) std::swap(*r0, *r1);
+      };
+      if (pa != pb) {
+        // Exactly one crossing in [0, 1]: the root nearest the interval, clamped into it.
+        double r0, r1;
+        if (A2 == 0 && A1 == 0) continue;
+        stable(&r0, &r1);
+        auto dist = [](double x) { return x < 0 ? -x : (x > 1 ? x - 1 : 0); };
+        double x = dist(r0) <= dist(r1) ? r0 : r1;
+        if (!std::isfinite(x)) x = ga / (ga - gb);
+        roots[n++] = std::clamp(x, 0.0, 1.0);
+      } else {
+        // Zero or two: two when the parabola turns inside (0, 1) to the other side.
+        if (A2 == 0 || !(disc > 0) || (pa ? !(A2 > 0) : !(A2 < 0))) continue;
+        const double le = -A1 / (2 * A2);
+        if (!(le > 0 && le < 1)) continue;
+        double r0, r1;
+        stable(&r0, &r1);
+        roots[n++] = std::clamp(r0, 0.0, 1.0);
+        roots[n++] = std::clamp(r1, 0.0, 1.0);
+      }
+      for (int k = 0; k < n; ++k) {
+        const double r = ra + roots[k] * dr, z = za + roots[k] * dzE;
+        crossings.emplace_back(UAt(std::max(r, 0.0), z), first + i);
+      }
+    }
+    std::sort(crossings.begin(), crossings.end());
+    for (size_t i = 0; i + 1 < crossings.size(); i += 2)
+      out.Append(Boundary{crossings[i].first, 0, crossings[i].second},
+                 Boundary{crossings[i + 1].first, 0, crossings[i + 1].second});
+  }
+
+  void EllipseLeaf(uint32_t element, SpanList& out) const {
+    const ProfileElement& e = profile->Element(element);
+    // The window of u where the trace is inside the ellipse's box.
+    const Vec2 ext(std::hypot(e.m(0, 0), e.m(0, 1)), std::hypot(e.m(1, 0), e.m(1, 1)));
+    const double pad = 1 + 8 * kMachineEpsilon;
+    const double rhi = e.c.x() + ext.x() * pad;
+    const double zlo = e.c.y() - ext.y() * pad, zhi = e.c.y() + ext.y() * pad;
+    double ulo = -kInf, uhi = kInf;
+    if (!(rhi > m)) return;
+    if (a > 0) {
+      const double h = std::sqrt((rhi - m) * (rhi + m) / a);
+      ulo = -h, uhi = h;
+    }
+    if (dz != 0) {
+      double z0u = (zlo - z0) / dz, z1u = (zhi - z0) / dz;
+      if (z0u > z1u) std::swap(z0u, z1u);
+      ulo = std::max(ulo, z0u);
+      uhi = std::min(uhi, z1u);
+    } else if (!(z0 > zlo && z0 < zhi)) {
+      return;
+    }
+    if (!(ulo < uhi) || !std::isfinite(ulo) || !std::isfinite(uhi)) return;
+    // u = uc + H x with x in [-1, 1], so the quartic's coefficients are of the window's size.
+    const double uc = 0.5 * (ulo + uhi), H = 0.5 * (uhi - ulo);
+    const Mat2 S = e.inv.transpose() * e.inv;
+    const double cr = e.c.x();
+    const double r2[3] = {m * m + a * uc * uc, 2 * a * uc * H, a * H * H};
+    const double Z[2] = {z0 + dz * uc - e.c.y(), dz * H};
+    // S11 (r - cr)^2 + 2 S12 (r - cr) Z + S22 Z^2 = 1, with r = sqrt(r2): r L = K, squared.
+    const double L[2] = {2 * S(0, 0) * cr - 2 * S(0, 1) * Z[0], -2 * S(0, 1) * Z[1]};
+    double Z2[3];
+    PolyMul(Z, Z, Z2);
+    const double K[3] = {
+        S(0, 0) * (r2[0] + cr * cr) - 2 * S(0, 1) * cr * Z[0] + S(1, 1) * Z2[0] - 1,
+        S(0, 0) * r2[1] - 2 * S(0, 1) * cr * Z[1] + S(1, 1) * Z2[1],
+        S(0, 0) * r2[2] + S(1, 1) * Z2[2]};
+    double L2[3], K2[5], r2L2[5];
+    PolyMul(L, L, L2);
+    PolyMul(K, K, K2);
+    PolyMul(r2, L2, r2L2);
+    double c[5];
+    for (int i = 0; i < 5; ++i) c[i] = r2L2[i] - K2[i];
+    PolyRoot roots[4];
+    // An ellipse centred on the axis with its axes along r and z (a sphere or spheroid once
+    // revolved) has L = 0: the equation is K = 0, whose roots the square would make double.
+    const int n = L[0] == 0 && L[1] == 0 ? RealRootsInInterval(K, 2, -1, 1, roots)
+                                         : RealRootsInInterval(c, 4, -1, 1, roots);
+    // The ellipse's distance-like function |inv (P - c)| - 1 at x, well conditioned.
+    auto f = [&](double x) {
+      const double u = uc + H * x;
+      return (e.inv * (Vec2(R(u), z0 + dz * u) - e.c)).norm() - 1;
+    };
+    double xs[4];
+    int distinct = 0;
+    for (int i = 0; i < n; ++i) {
+      double x = roots[i].x, fx = f(x);
+      // Polish by secant-free Newton on f, kept only while it stays in the root's piece and
+      // reduces |f| (near a double root the derivative vanishes).
+      for (int it = 0; it < 3 && fx != 0 && roots[i].lo < roots[i].hi; ++it) {
+        const double u = uc + H * x;
+        const double r = R(u);
+        if (!(r > 0)) break;
+        const Vec2 q = e.inv * (Vec2(r, z0 + dz * u) - e.c);
+        const double qn = q.norm();
+        if (!(qn > 0)) break;
+        const Vec2 dP(a * u * H / r, dz * H);
+        const double df = q.dot(e.inv * dP) / qn;
+        if (df == 0) break;
+        const double next = x - fx / df;
+        if (!(next >= roots[i].lo && next <= roots[i].hi)) break;
+        const double fn = f(next);
+        if (!(std::abs(fn) < std::abs(fx))) break;
+        x = next;
+        fx = fn;
+      }
+      if (distinct == 0 || x > xs[distinct - 1]) xs[distinct++] = x;
+    }
+    for (int i = 0; i + 1 < distinct; ++i) {
+      if (!(f(0.5 * (xs[i] + xs[i + 1])) < 0)) continue;
+      out.Append(Boundary{uc + H * xs[i], 0, element}, Boundary{uc + H * xs[i + 1], 0, element});
+    }
+  }
+
+  static void Leaf(const void* ctx, uint32_t leaf, SpanList& out) {
+    const Trace& tr = *static_cast<const Trace*>(ctx);
+    out.clear();
+    uint32_t first, count;
+    tr.profile->LeafElements(leaf, &first, &count);
+    if (count == 0) return;
+    if (tr.profile->Element(first).kind == ProfileElement::kEllipse)
+      tr.EllipseLeaf(first, out);
+    else
+      tr.PolygonLeaf(first, count, out);
+  }
+};
+
+RotateExtrude::RotateExtrude(Profile2D profile, double angleDegrees)
+    : profile_(std::move(profile)), angle_(angleDegrees) {
+  if (!std::isfinite(angleDegrees) || angleDegrees == 0 || std::abs(angleDegrees) > 360)
+    throw std::invalid_argument("rotate_extrude: the angle must be finite, non-zero, within +-360");
+  const Bounds2 b = profile_.Bounds();
+  if (b.Empty()) throw std::invalid_argument("rotate_extrude: the profile is empty");
+  // The bounds of a curved leaf are padded by a few roundings; a profile touching the axis
+  // must not be refused for that.
+  const double margin =
+      16 * kMachineEpsilon * std::max(b.hi.cwiseAbs().maxCoeff(), b.lo.cwiseAbs().maxCoeff());
+  if (b.lo.x() >= -margin) {
+    mirrored_ = false;
+  } else if (b.hi.x() <= margin) {
+    mirrored_ = true;
+    Mat2 flip = Mat2::Identity();
+    flip(0, 0) = -1;
+    profile_ = profile_.Transformed(flip, Vec2::Zero());
+  } else {
+    throw std::invalid_argument(
+        "rotate_extrude: all points of the profile must have the same x sign (it crosses the "
+        "axis)");
+  }
+  full_ = std::abs(angleDegrees) == 360;
+  convex_ = std::abs(angleDegrees) <= 180;
+  const double start = (mirrored_ ? 180.0 : 0.0) + std::min(angleDegrees, 0.0);
+  const double end = start + std::abs(angleDegrees);
+  double s0, c0, s1, c1;
+  SinCosDegrees(start, &s0, &c0);
+  SinCosDegrees(end, &s1, &c1);
+  n0_ = Vec3(s0, -c0, 0);
+  n1_ = Vec3(-s1, c1, 0);
+  const Bounds2 pb = profile_.Bounds();
+  const double R = std::max(0.0, pb.hi.x());
+  bounds_ = Padded(Bounds3(Vec3(-R, -R, pb.lo.y()), Vec3(R, R, pb.hi.y())), 4);
+  if (!bounds_.IsFinite())
+    throw std::invalid_argument("rotate_extrude: too large (its bounds overflow a double)");
+}
+
+bool RotateExtrude::InWedge(const Vec3& p) const {
+  if (full_) return true;
+  const bool in0 = n0_.dot(p) <= 0, in1 = n1_.dot(p) <= 0;
+  return convex_ ? in0 && in1 : in0 || in1;
+}
+
+void RotateExtrude::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) const {
+  out.clear();
+  if (!ray.IsValid()) return;
+  double bt0, bt1;
+  if (!bounds_.IntersectP(ray, range, &bt0, &bt1)) return;
+  const Vec3& o = ray.o;
+  const Vec3& d = ray.d;
+  const double a = d.x() * d.x() + d.y() * d.y();
+  const double s0 = a > 0 ? -(o.x() * d.x() + o.y() * d.y()) / a : 0;
+  const Vec3 p0 = o + s0 * d;
+  const Trace trace{&profile_, std::hypot(p0.x(), p0.y()), a, p0.z(), d.z()};
+  SpanList& rev = full_ ? out : tRevolved;
+  profile_.Evaluate(&Trace::Leaf, &trace, rev);
+  for (Span& sp : rev)
+    for (Boundary* b : {&sp.in, &sp.out}) {
+      b->t += s0;
+      if (!b->IsSurface()) continue;
+      const uint32_t e = b->face;
+      const Vec3 p = ray.At(b->t);
+      const double rp = std::hypot(p.x(), p.y());
+      const Vec2 n2 = profile_.ElementNormal(Vec2(rp, p.z()), e);
+      const Vec3 n =
+          rp > 0 ? Vec3(n2.x() * p.x() / rp, n2.x() * p.y() / rp, n2.y()) : Vec3(0, 0, n2.y());
+      const double dn = n.dot(d);
+      const bool flip = b == &sp.in ? dn > 0 : dn < 0;
+      b->leaf = leaf;
+      b->face = kWall + 2 * e + (flip ? 1 : 0);
+      b->flipped = false;
+    }
+  if (!full_) {
+    HalfSpaceSpans(n0_, ray, leaf, kStart, tH0);
+    HalfSpaceSpans(n1_, ray, leaf, kEnd, tH1);
+    if (convex_)
+      Intersection(tH0, tH1, tWedge);
+    else
+      csgrt::Union(tH0, tH1, tWedge);
+    // The wedge's planes first: at an equal t the half-plane is taken.
+    Intersection(tWedge, rev, out);
+  }
+  out.Clip(range);
+}
+
+bool RotateExtrude::Contains(const Vec3& p) const {
+  return InWedge(p) && profile_.Contains(Vec2(std::hypot(p.x(), p.y()), p.z()));
+}
+
+Vec3 RotateExtrude::Normal(const Vec3& p, uint32_t face) const {
+  if (face == kStart) return n0_;
+  if (face == kEnd) return n1_;
+  const double r = std::hypot(p.x(), p.y());
+  const Vec2 n2 = profile_.Normal(Vec2(r, p.z()), face - kWall);
+  if (!(r > 0)) return Vec3(0, 0, n2.y() != 0 ? n2.y() : 1);  // on the axis
+  return Vec3(n2.x() * p.x() / r, n2.x() * p.y() / r, n2.y());
+}
+
+std::string RotateExtrude::ToString() const {
+  std::ostringstream s;
+  s.precision(17);
+  s << "rotate_extrude{angle " << angle_ << (mirrored_ ? ", from -x" : "") << ", profile "
+    << profile_.ToString() << "}";
+  return s.str();
+}
+
+}  // namespace csgrt

@@ -1,0 +1,271 @@
+// linear_extrude and rotate_extrude: against the independently written cylinder, cone and
+// torus where they make the same solid, hand-computed chords, the shared property check
+// (point membership at span and gap midpoints, normals' orientation, transformed leaves), and
+// the edge cases: rays through vertices and along walls, grazing circles, a profile touching
+// the axis, walls 1e-6 thick, solids 1e6 from the origin.
+#include <gtest/gtest.h>
+
+#include "primitives/cone.h"
+#include "primitives/linear_extrude.h"
+#include "primitives/property_check.h"
+#include "primitives/rotate_extrude.h"
+#include "primitives/test_util.h"
+#include "primitives/torus.h"
+
+namespace csgrt {
+namespace {
+
+using testing::CheckSolidPrimitive;
+using testing::EndpointTol;
+
+SpanList Shoot(const Primitive& p, const Ray& r, TRange range = TRange{-kInf, kInf}) {
+  SpanList s;
+  p.Spans(r, range, 1, s);
+  return s;
+}
+
+Profile2D Square(double lo, double hi) { return Profile2D::Rectangle(Vec2(lo, lo), Vec2(hi, hi)); }
+
+// A profile with every kind of part: a concave polygon with a hole, an ellipse, a difference.
+Profile2D Mixed(double x0) {
+  Mat2 m;
+  m << 0.4, 0.15, -0.1, 0.3;
+  return Profile2D::Difference(
+      {Profile2D::Union(
+           {Profile2D::Polygon(
+                {{{x0, -1}, {x0 + 2, -1.2}, {x0 + 1.2, 0}, {x0 + 2, 1}, {x0 + 0.2, 1.1}},
+                 {{x0 + 0.4, -0.5}, {x0 + 0.9, -0.5}, {x0 + 0.6, 0.2}}}),
+            Profile2D::Ellipse(Vec2(x0 + 2, 0), m)}),
+       Profile2D::Circle(Vec2(x0 + 0.5, 0.6), 0.25)});
+}
+
+// Compares two primitives' spans on random rays: the ends within a few ulps of the scene.
+::testing::AssertionResult SameSpans(const Primitive& a, const Primitive& b, uint64_t seed,
+                                     double tol) {
+  std::mt19937_64 rng(seed);
+  const Bounds3 box = a.Bounds();
+  for (int i = 0; i < 3000; ++i) {
+    const Ray r = testing::RandomRay(rng, box);
+    const SpanList sa = Shoot(a, r), sb = Shoot(b, r);
+    bool same = sa.size() == sb.size();
+    for (size_t k = 0; same && k < 2 * sa.size(); ++k) {
+      const double ta = sa.BoundaryAt(k).t, tb = sb.BoundaryAt(k).t;
+      same = std::abs(ta - tb) <= tol * (1 + std::abs(ta)) * (1 + 1 / r.d.norm());
+    }
+    // A chord shorter than the tolerance may exist in one and not the other.
+    if (!same && std::abs(sa.Length() - sb.Length()) < 1e3 * tol) continue;
+    if (!same)
+      return ::testing::AssertionFailure()
+             << "seed " << seed << " ray " << i << " " << testing::Describe(r, TRange{-kInf, kInf})
+             << "\n " << a.ToString() << " " << sa.ToString() << "\n " << b.ToString() << " "
+             << sb.ToString();
+  }
+  return ::testing::AssertionSuccess();
+}
+
+// --- linear_extrude --------------------------------------------------------------------------
+
+TEST(LinearExtrude, BoxChords) {
+  const LinearExtrude e(Square(-1, 1), 2, true);
+  SpanList s = Shoot(e, Ray{Vec3(-5, 0.5, 0.25), Vec3(1, 0, 0)});
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].in.t, 4);
+  EXPECT_EQ(s[0].out.t, 6);
+  EXPECT_GE(s[0].in.face, uint32_t(LinearExtrude::kWall));
+  EXPECT_EQ(e.Normal(Vec3(-1, 0.5, 0.25), s[0].in.face).normalized(), Vec3(-1, 0, 0));
+  s = Shoot(e, Ray{Vec3(0.2, 0.3, -4), Vec3(0, 0, 2)});
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].in.t, 1.5);
+  EXPECT_EQ(s[0].out.t, 2.5);
+  EXPECT_EQ(s[0].in.face, uint32_t(LinearExtrude::kBottom));
+  EXPECT_EQ(s[0].out.face, uint32_t(LinearExtrude::kTop));
+  // Through the vertical edge at (1, 1), diagonally: enters there and leaves at (-1, -1).
+  s = Shoot(e, Ray{Vec3(2, 2, 0), Vec3(-1, -1, 0)});
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].in.t, 1);
+  EXPECT_EQ(s[0].out.t, 3);
+  // In a cap plane, and along a wall: measure zero.
+  EXPECT_TRUE(Shoot(e, Ray{Vec3(-5, 0, 1), Vec3(1, 0.1, 0)}).empty());
+  s = Shoot(e, Ray{Vec3(1, -5, 0), Vec3(0, 1, 0)});
+  EXPECT_TRUE(s.empty() || (s.size() == 1 && s[0].in.t == 4 && s[0].out.t == 6)) << s.ToString();
+}
+
+TEST(LinearExtrude, CircleIsTheCylinder) {
+  const LinearExtrude e(Profile2D::Circle(Vec2(0.5, -0.25), 1.5), 3);
+  const Cylinder c(Vec3(0.5, -0.25, 0), Vec3(0.5, -0.25, 3), 1.5);
+  EXPECT_TRUE(SameSpans(e, c, 11, 64 * kMachineEpsilon));
+}
+
+TEST(LinearExtrude, ScaledCircleIsTheCone) {
+  // (A circle off the axis drifts towards it as it shrinks, scaled about the origin: an oblique
+  // cone, which the cone primitive is not; the property check covers it.)
+  const LinearExtrude frustum(Profile2D::Circle(Vec2(0, 0), 2), 4, false, Vec2(0.25, 0.25));
+  const Cone c(Vec3(0, 0, 0), Vec3(0, 0, 4), 2, 0.5);
+  EXPECT_TRUE(SameSpans(frustum, c, 12, 256 * kMachineEpsilon));
+  const LinearExtrude cone(Profile2D::Circle(Vec2(0, 0), 1), 2, true, Vec2(0, 0));
+  const Cone apex(Vec3(0, 0, -1), Vec3(0, 0, 1), 1, 0);
+  EXPECT_TRUE(SameSpans(cone, apex, 13, 256 * kMachineEpsilon));
+  const LinearExtrude flare(Profile2D::Circle(Vec2(0, 0), 1), 1, false, Vec2(3, 3));
+  EXPECT_TRUE(
+      SameSpans(flare, Cone(Vec3(0, 0, 0), Vec3(0, 0, 1), 1, 3), 14, 256 * kMachineEpsilon));
+}
+
+TEST(LinearExtrude, PyramidChords) {
+  // A square pyramid of height 2 over [-1, 1]^2: at height z the half-width is 1 - z / 2.
+  const LinearExtrude p(Square(-1, 1), 2, false, Vec2(0, 0));
+  const Ray r{Vec3(-5, 0, 1), Vec3(1, 0, 0)};
+  const SpanList s = Shoot(p, r);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NEAR(s[0].in.t, 4.5, EndpointTol(r, 4.5, 2));
+  EXPECT_NEAR(s[0].out.t, 5.5, EndpointTol(r, 5.5, 2));
+  // The wall x = -(1 - z / 2) has the outward normal (-2, 0, 1) / sqrt 5.
+  const Vec3 n = p.Normal(r.At(s[0].in.t), s[0].in.face).normalized();
+  EXPECT_NEAR(n.x(), -2 / std::sqrt(5.0), 1e-15);
+  EXPECT_NEAR(n.z(), 1 / std::sqrt(5.0), 1e-15);
+  // Down the axis through the apex: the full height.
+  const SpanList a = Shoot(p, Ray{Vec3(0, 0, 5), Vec3(0, 0, -1)});
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0].in.t, 3);
+  EXPECT_EQ(a[0].out.t, 5);
+}
+
+TEST(LinearExtrude, PropertyCheck) {
+  EXPECT_TRUE(CheckSolidPrimitive(LinearExtrude(Mixed(-1), 1.5), 21));
+  EXPECT_TRUE(CheckSolidPrimitive(LinearExtrude(Mixed(-1), 1.5, true, Vec2(0.3, 0.3)), 22));
+  EXPECT_TRUE(CheckSolidPrimitive(LinearExtrude(Mixed(0.2), 2, false, Vec2(0, 0)), 23));
+  EXPECT_TRUE(CheckSolidPrimitive(LinearExtrude(Mixed(-1), 0.7, true, Vec2(2.5, 2.5)), 24));
+}
+
+TEST(LinearExtrude, ThinWallAndFarAway) {
+  // A wall 1e-6 thick: every ray through it gets its sliver.
+  const LinearExtrude wall(Profile2D::Rectangle(Vec2(0, -1), Vec2(1e-6, 1)), 1);
+  const Ray r{Vec3(-1, 0.1, 0.5), Vec3(1, 0, 0)};
+  SpanList s = Shoot(wall, r);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NEAR(s.Length(), 1e-6, 4 * kMachineEpsilon);
+  EXPECT_TRUE(CheckSolidPrimitive(wall, 31, 2000));
+  // 1e6 from the origin: ends within a few ulps of 1e6.
+  const LinearExtrude far(Profile2D::Circle(Vec2(1e6, 1e6), 1), 2, false, Vec2(1, 1));
+  const Ray f{Vec3(0, 1e6, 1), Vec3(1, 0, 0)};
+  s = Shoot(far, f);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NEAR(s[0].in.t, 1e6 - 1, 8 * kMachineEpsilon * 1e6);
+  EXPECT_NEAR(s[0].out.t, 1e6 + 1, 8 * kMachineEpsilon * 1e6);
+  EXPECT_TRUE(CheckSolidPrimitive(far, 32, 2000));
+}
+
+TEST(LinearExtrude, ConstructorValidates) {
+  EXPECT_THROW(LinearExtrude(Square(0, 1), 0), std::invalid_argument);
+  EXPECT_THROW(LinearExtrude(Square(0, 1), -1), std::invalid_argument);
+  EXPECT_THROW(LinearExtrude(Square(0, 1), kInf), std::invalid_argument);
+  EXPECT_THROW(LinearExtrude(Square(0, 1), 1, false, Vec2(-1, -1)), std::invalid_argument);
+  EXPECT_THROW(LinearExtrude(Square(0, 1), 1, false, Vec2(1, 2)), std::invalid_argument);
+  EXPECT_NE(LinearExtrude(Square(0, 1), 1).ToString().find("linear_extrude"), std::string::npos);
+}
+
+// --- rotate_extrude --------------------------------------------------------------------------
+
+TEST(RotateExtrude, CircleIsTheTorus) {
+  const RotateExtrude e(Profile2D::Circle(Vec2(2, 0.5), 0.5));
+  const Torus t(Vec3(0, 0, 0.5), Vec3(0, 0, 1), 2, 0.5);
+  EXPECT_TRUE(SameSpans(e, t, 41, 1e-11));
+  // A spindle-free thin torus, minor / major = 1e-3.
+  const RotateExtrude thin(Profile2D::Circle(Vec2(1, 0), 1e-3));
+  EXPECT_TRUE(SameSpans(thin, Torus(Vec3(0, 0, 0), Vec3(0, 0, 1), 1, 1e-3), 42, 1e-10));
+}
+
+TEST(RotateExtrude, RectangleIsATube) {
+  // [1, 2] x [0, 3] revolved: a tube, the cylinder of radius 2 minus the one of radius 1.
+  const RotateExtrude tube(Profile2D::Rectangle(Vec2(1, 0), Vec2(2, 3)));
+  const Ray r{Vec3(-5, 0, 1), Vec3(1, 0, 0)};
+  SpanList s = Shoot(tube, r);
+  ASSERT_EQ(s.size(), 2u) << s.ToString();
+  const double want[4] = {3, 4, 6, 7};
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(s.BoundaryAt(i).t, want[i], EndpointTol(r, want[i], 2));
+  // Leaving into the bore at (-1, 0, 1): the outward normal points at the axis, +x.
+  EXPECT_NEAR(tube.Normal(r.At(s[0].out.t), s[0].out.face).normalized().x(), 1, 1e-15);
+  // Obliquely through the bore: the annulus caps and both cylinders.
+  const Ray o{Vec3(1.5, 0, -1), Vec3(0, 0, 1)};
+  s = Shoot(tube, o);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].in.t, 1);
+  EXPECT_EQ(s[0].out.t, 4);
+  EXPECT_TRUE(CheckSolidPrimitive(tube, 43));
+}
+
+TEST(RotateExtrude, ProfileTouchingTheAxis) {
+  // A half-disc on the axis revolves to a ball; a triangle with an axis edge to a cone.
+  const RotateExtrude ball(Profile2D::Intersection(
+      {Profile2D::Circle(Vec2(0, 0), 1), Profile2D::Rectangle(Vec2(0, -2), Vec2(2, 2))}));
+  const Ray down{Vec3(0, 0, 3), Vec3(0, 0, -1)};
+  SpanList s = Shoot(ball, down);
+  ASSERT_EQ(s.size(), 1u) << s.ToString();  // the axis edge does not split it
+  EXPECT_NEAR(s[0].in.t, 2, 1e-15);
+  EXPECT_NEAR(s[0].out.t, 4, 1e-15);
+  const Ray across{Vec3(-3, 0, 0), Vec3(1, 0, 0)};  // through the axis, across the equator
+  s = Shoot(ball, across);
+  ASSERT_EQ(s.size(), 1u) << s.ToString();
+  EXPECT_NEAR(s[0].in.t, 2, 1e-15);
+  EXPECT_NEAR(s[0].out.t, 4, 1e-15);
+  EXPECT_TRUE(CheckSolidPrimitive(ball, 44));
+  const RotateExtrude cone(Profile2D::Polygon({{{0, 0}, {1, 0}, {0, 2}}}));
+  EXPECT_TRUE(SameSpans(cone, Cone(Vec3(0, 0, 0), Vec3(0, 0, 2), 1, 0), 45, 1e-12));
+  EXPECT_TRUE(CheckSolidPrimitive(cone, 46));
+}
+
+TEST(RotateExtrude, PropertyCheck) {
+  EXPECT_TRUE(CheckSolidPrimitive(RotateExtrude(Mixed(0.5)), 51));
+  EXPECT_TRUE(CheckSolidPrimitive(RotateExtrude(Mixed(0.5), 90), 52));
+  EXPECT_TRUE(CheckSolidPrimitive(RotateExtrude(Mixed(0.5), 270), 53));
+  EXPECT_TRUE(CheckSolidPrimitive(RotateExtrude(Mixed(0.5), -135), 54));
+  EXPECT_TRUE(CheckSolidPrimitive(
+      RotateExtrude(
+          Mixed(0.5).Transformed(
+              -Mat2::Identity() * 1.0 + 2 * Vec2(0, 1).asDiagonal().toDenseMatrix(), Vec2(0, 0)),
+          120),
+      55));
+}
+
+TEST(RotateExtrude, WedgeStartsAtPlusXCounterClockwise) {
+  const RotateExtrude quarter(Profile2D::Rectangle(Vec2(1, 0), Vec2(2, 1)), 90);
+  EXPECT_TRUE(quarter.Contains(Vec3(1.5, 0.1, 0.5)));
+  EXPECT_TRUE(quarter.Contains(Vec3(0.1, 1.5, 0.5)));
+  EXPECT_FALSE(quarter.Contains(Vec3(1.5, -0.1, 0.5)));
+  EXPECT_FALSE(quarter.Contains(Vec3(-0.1, 1.5, 0.5)));
+  // A ray along -y at x = 1.5 enters through the start half-plane y = 0 ... no: it leaves it.
+  const SpanList s = Shoot(quarter, Ray{Vec3(1.5, 5, 0.5), Vec3(0, -1, 0)});
+  ASSERT_EQ(s.size(), 1u) << s.ToString();
+  EXPECT_EQ(s[0].out.t, 5);
+  EXPECT_EQ(s[0].out.face, uint32_t(RotateExtrude::kStart));
+  EXPECT_EQ(quarter.Normal(Vec3(1.5, 0, 0.5), RotateExtrude::kStart), Vec3(0, -1, 0));
+  // A profile on the -x side starts at -x, as OpenSCAD's does.
+  const RotateExtrude mirrored(Profile2D::Rectangle(Vec2(-2, 0), Vec2(-1, 1)), 90);
+  EXPECT_TRUE(mirrored.Contains(Vec3(-1.5, -0.1, 0.5)));
+  EXPECT_FALSE(mirrored.Contains(Vec3(-1.5, 0.1, 0.5)));
+  EXPECT_TRUE(CheckSolidPrimitive(mirrored, 56, 2000));
+}
+
+TEST(RotateExtrude, FarFromTheOrigin) {
+  // A ring of radius 1e6 with a unit square cross-section, hit near its rim.
+  const RotateExtrude ring(Profile2D::Rectangle(Vec2(1e6, 0), Vec2(1e6 + 1, 1)));
+  const Ray r{Vec3(1e6 + 0.5, -10, 0.5), Vec3(0, 1, 0)};
+  const SpanList s = Shoot(ring, r);
+  ASSERT_EQ(s.size(), 1u) << s.ToString();
+  // x = 1e6 + 0.5: y^2 = (1e6 + 1)^2 - x^2.
+  const double x = 1e6 + 0.5;
+  const double h = std::sqrt((1e6 + 1 - x) * (1e6 + 1 + x));
+  EXPECT_NEAR(s[0].in.t, 10 - h, 1e-6);
+  EXPECT_NEAR(s[0].out.t, 10 + h, 1e-6);
+}
+
+TEST(RotateExtrude, ConstructorValidates) {
+  EXPECT_THROW(RotateExtrude(Profile2D::Rectangle(Vec2(-1, 0), Vec2(1, 1))), std::invalid_argument);
+  EXPECT_THROW(RotateExtrude(Square(1, 2), 0), std::invalid_argument);
+  EXPECT_THROW(RotateExtrude(Square(1, 2), 361), std::invalid_argument);
+  EXPECT_THROW(RotateExtrude(Square(1, 2), kInf), std::invalid_argument);
+  // A circle touching the axis is accepted although its padded box reaches a hair past it.
+  EXPECT_NO_THROW(RotateExtrude(Profile2D::Circle(Vec2(1, 0), 1)));
+}
+
+}  // namespace
+}  // namespace csgrt
