@@ -7,8 +7,11 @@
 
 namespace csgrt {
 
-LinearExtrude::LinearExtrude(Profile2D profile, double height, bool center, const Vec2& scale)
-    : profile_(std::move(profile)), height_(height), center_(center) {
+LinearExtrude::LinearExtrude(Profile2D profile, double height, bool center, const Vec2& scale,
+                             double twistDegrees)
+    : profile_(std::move(profile)), height_(height), center_(center), twistDegrees_(twistDegrees) {
+  if (!std::isfinite(twistDegrees))
+    throw std::invalid_argument("linear_extrude: the twist must be finite");
   if (!std::isfinite(height) || !(height > 0))
     throw std::invalid_argument("linear_extrude: the height must be positive and finite");
   if (!scale.allFinite() || !(scale.x() >= 0) || !(scale.y() >= 0))
@@ -22,7 +25,16 @@ LinearExtrude::LinearExtrude(Profile2D profile, double height, bool center, cons
   z0_ = center ? -0.5 * height : 0;
   z1_ = z0_ + height;
   slope_ = (scale_ - 1) / height;
-  const Vec2 lo = pb.lo.cwiseMin(scale_ * pb.lo), hi = pb.hi.cwiseMax(scale_ * pb.hi);
+  phiRate_ = twistDegrees * kPi / 180 / height;
+  Vec2 lo = pb.lo.cwiseMin(scale_ * pb.lo), hi = pb.hi.cwiseMax(scale_ * pb.hi);
+  if (twistDegrees != 0) {
+    // Turned cross-sections stay within the disc through the farthest corner.
+    const double r = std::max(1.0, scale_) *
+                     std::max({pb.lo.norm(), pb.hi.norm(), Vec2(pb.lo.x(), pb.hi.y()).norm(),
+                               Vec2(pb.hi.x(), pb.lo.y()).norm()});
+    lo = Vec2(-r, -r);
+    hi = Vec2(r, r);
+  }
   bounds_ = Padded(Bounds3(Vec3(lo.x(), lo.y(), z0_), Vec3(hi.x(), hi.y(), z1_)), 4);
   if (!bounds_.IsFinite())
     throw std::invalid_argument("linear_extrude: too large (its bounds overflow a double)");
@@ -36,6 +48,10 @@ void LinearExtrude::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList&
   out.clear();
   if (!ray.IsValid()) return;
   const Vec3& d = ray.d;
+  if (phiRate_ != 0 && d.z() != 0) {
+    TwistedSpans(ray, range, leaf, out);
+    return;
+  }
   // Move the origin to the ray's crossing of the mid-height plane, so sigma there is well
   // inside (0, 1] or [1, scale] and the 2-D line's coordinates are of the solid's size.
   const double shift = d.z() != 0 ? (0.5 * (z0_ + z1_) - ray.o.z()) / d.z() : 0;
@@ -60,8 +76,15 @@ void LinearExtrude::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList&
   const double sd = slope_ * d.z();
   if (!(so > 0)) return;
   const Vec2 oxy(o.x(), o.y()), dxy(d.x(), d.y());
-  const Vec2 c = oxy / so;
-  const Vec2 dir = dxy - oxy * (sd / so);
+  Vec2 c = oxy / so;
+  Vec2 dir = dxy - oxy * (sd / so);
+  if (phiRate_ != 0) {
+    // A ray parallel to the caps stays at one height: the cross-section there is the profile
+    // turned by a fixed angle, and the 2-D line is turned back instead.
+    const Eigen::Rotation2Dd rot(Phi(o.z()));
+    c = rot * c;
+    dir = rot * dir;
+  }
   profile_.Spans(c, dir, leaf, tProfile);
   for (Span& sp : tProfile)
     for (Boundary* b : {&sp.in, &sp.out})
@@ -80,11 +103,204 @@ void LinearExtrude::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList&
   out.Clip(range);
 }
 
+// The ray in the profile plane of a twisted extrusion, from the shifted origin: the point
+// p(t) = o + t d (xy), sigma(t) = so + sd t, phi(t) = po + pd t, and q(t) = R(phi) p / sigma.
+struct LinearExtrude::TwistTrace {
+  const Profile2D* profile;
+  Vec2 o, d;
+  double so, sd, po, pd;
+  double w0, w1;  // the t-window searched
+
+  Vec2 P(double t) const { return o + t * d; }
+  double S(double t) const { return so + sd * t; }
+  Vec2 Q(double t) const { return Eigen::Rotation2Dd(po + pd * t) * P(t) / S(t); }
+
+  // F, F' and a bound on |F''| over [l, r] (and F's rounding bound at t) for one element.
+  struct Eval {
+    double f, df, err;
+  };
+  Eval F(const ProfileElement& e, double t) const {
+    const double phi = po + pd * t, c = std::cos(phi), s = std::sin(phi);
+    const Vec2 p = P(t);
+    const double sig = S(t);
+    if (e.kind == ProfileElement::kSegment) {
+      // sigma * cross(e, q - a) = cos(phi) cross(e, p) + sin(phi) e . p - sigma cross(e, a).
+      const Vec2 ev = e.b - e.a;
+      const double k = ev.x() * e.a.y() - ev.y() * e.a.x();
+      const double A = ev.x() * p.y() - ev.y() * p.x(), B = ev.dot(p);
+      const double dA = ev.x() * d.y() - ev.y() * d.x(), dB = ev.dot(d);
+      const double f = c * A + s * B - sig * k;
+      const double df = c * dA - s * pd * A + s * dB + c * pd * B - sd * k;
+      return {f, df, 16 * kMachineEpsilon * (std::abs(A) + std::abs(B) + std::abs(sig * k))};
+    }
+    // sigma^2 (|inv (q - c)|^2 - 1) = w^T S w - sigma^2 with w = R(phi) p - sigma c.
+    const Mat2 Sm = e.inv.transpose() * e.inv;
+    const Vec2 rp(c * p.x() - s * p.y(), s * p.x() + c * p.y());
+    const Vec2 rd(c * d.x() - s * d.y(), s * d.x() + c * d.y());
+    const Vec2 w = rp - sig * e.c;
+    const Vec2 dw = pd * Vec2(-rp.y(), rp.x()) + rd - sd * e.c;
+    const double f = w.dot(Sm * w) - sig * sig;
+    const double df = 2 * w.dot(Sm * dw) - 2 * sig * sd;
+    return {f, df, 16 * kMachineEpsilon * (std::abs(w.dot(Sm * w)) + sig * sig)};
+  }
+  double M2(const ProfileElement& e, double l, double r) const {
+    const double pmax = std::max(P(l).norm(), P(r).norm());
+    const double ad = std::abs(pd), dn = d.norm();
+    if (e.kind == ProfileElement::kSegment) {
+      const double en = (e.b - e.a).norm();
+      // A and B are linear with |A|, |B| <= |e| |p| and |A'|, |B'| <= |e| |d|.
+      return 2 * (2 * ad * en * dn + ad * ad * en * pmax);
+    }
+    const double smax = std::max(std::abs(S(l)), std::abs(S(r)));
+    const double sn = e.inv.norm() * e.inv.norm();  // Frobenius^2 >= the spectral norm of S
+    const double cn = e.c.norm();
+    const double wmax = pmax + smax * cn;
+    const double dwmax = ad * pmax + dn + std::abs(sd) * cn;
+    const double ddwmax = ad * ad * pmax + 2 * ad * dn;
+    return 2 * sn * (dwmax * dwmax + wmax * ddwmax) + 2 * sd * sd;
+  }
+
+  void Isolate(const ProfileElement& e, uint32_t id, double l, double r, double hmin,
+               std::vector<std::pair<double, uint32_t>>& roots) const {
+    const double m = 0.5 * (l + r), h = 0.5 * (r - l);
+    const Eval em = F(e, m);
+    const double m2 = M2(e, l, r);
+    if (std::abs(em.df) > m2 * h) {
+      // Monotone on [l, r]: a root exactly when the ends differ in sign; bisect to it.
+      double fl = F(e, l).f, fr = F(e, r).f;
+      if ((fl < 0) == (fr < 0)) return;
+      double a = l, b = r;
+      for (int it = 0; it < 200 && a < b; ++it) {
+        const double mid = 0.5 * (a + b);
+        if (!(mid > a && mid < b)) break;
+        const double fm = F(e, mid).f;
+        if ((fm < 0) == (fl < 0)) {
+          a = mid;
+          fl = fm;
+        } else {
+          b = mid;
+          fr = fm;
+        }
+      }
+      roots.emplace_back(0.5 * (a + b), id);
+      return;
+    }
+    if (std::abs(em.f) > std::abs(em.df) * h + 0.5 * m2 * h * h + em.err) return;  // no root
+    if (h < hmin) {
+      if ((F(e, l).f < 0) != (F(e, r).f < 0)) roots.emplace_back(m, id);
+      return;
+    }
+    Isolate(e, id, l, m, hmin, roots);
+    Isolate(e, id, m, r, hmin, roots);
+  }
+
+  static void Leaf(const void* ctx, uint32_t leaf, SpanList& out);
+};
+
+namespace {
+thread_local std::vector<std::pair<double, uint32_t>> tRoots;
+}
+
+void LinearExtrude::TwistTrace::Leaf(const void* ctx, uint32_t leaf, SpanList& out) {
+  const TwistTrace& tr = *static_cast<const TwistTrace*>(ctx);
+  out.clear();
+  uint32_t first, count;
+  tr.profile->LeafElements(leaf, &first, &count);
+  auto& roots = tRoots;
+  roots.clear();
+  // Pieces over which the section turns by at most a quarter, so M2 stays of F's size.
+  const double turn = std::abs(tr.pd) * (tr.w1 - tr.w0);
+  const int pieces = int(std::min(4096.0, std::ceil(turn / (0.5 * kPi)) + 1));
+  const double hmin = (tr.w1 - tr.w0) * 0x1p-40;
+  for (uint32_t i = 0; i < count; ++i) {
+    const ProfileElement& e = tr.profile->Element(first + i);
+    const size_t before = roots.size();
+    for (int k = 0; k < pieces; ++k) {
+      const double l = tr.w0 + (tr.w1 - tr.w0) * k / pieces;
+      const double r = k + 1 == pieces ? tr.w1 : tr.w0 + (tr.w1 - tr.w0) * (k + 1) / pieces;
+      tr.Isolate(e, first + i, l, r, hmin, roots);
+    }
+    if (e.kind != ProfileElement::kSegment) continue;
+    // Keep the roots on the segment (a hair beyond its ends, so a crossing at a vertex is found
+    // by at least one of its edges; the membership classification absorbs duplicates).
+    size_t w = before;
+    const Vec2 ev = e.b - e.a;
+    const double ee = ev.squaredNorm();
+    for (size_t k = before; k < roots.size(); ++k) {
+      const double lambda = (tr.Q(roots[k].first) - e.a).dot(ev) / ee;
+      if (lambda >= -1e-9 && lambda <= 1 + 1e-9) roots[w++] = roots[k];
+    }
+    roots.resize(w);
+  }
+  std::sort(roots.begin(), roots.end());
+  // Classify the gaps (the window's ends included) by the leaf's own membership.
+  Boundary prev{tr.w0};
+  bool prevIn = false;
+  for (size_t k = 0; k <= roots.size(); ++k) {
+    const double end = k < roots.size() ? roots[k].first : tr.w1;
+    const Boundary endB = k < roots.size() ? Boundary{end, 0, roots[k].second} : Boundary{end};
+    if (end > prev.t) {
+      const bool in = tr.profile->LeafContains(leaf, tr.Q(0.5 * (prev.t + end)));
+      if (in && !prevIn) out.push_back(Span{prev, endB});
+      if (in && prevIn) out.back().out = endB;
+      prevIn = in;
+    }
+    if (end >= prev.t) prev = endB;
+  }
+}
+
+void LinearExtrude::TwistedSpans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) const {
+  const Vec3& d = ray.d;
+  const double shift = (0.5 * (z0_ + z1_) - ray.o.z()) / d.z();
+  const Vec3 o = ray.o + shift * d;
+  const Ray shifted{o, d};
+  double tb = (z0_ - o.z()) / d.z(), tt = (z1_ - o.z()) / d.z();
+  Boundary b{tb, leaf, kBottom}, t{tt, leaf, kTop};
+  if (tb > tt) std::swap(b, t);
+  // Search only where the ray is inside the bounds and between the caps. (Not the caller's
+  // window: an end clipped here would lose its exact value in the shift back; Clip does it.)
+  double w0, w1;
+  const TRange window{b.t, t.t};
+  if (window.Empty() || !bounds_.IntersectP(shifted, window, &w0, &w1) || !(w0 < w1)) return;
+  const TwistTrace trace{&profile_,
+                         Vec2(o.x(), o.y()),
+                         Vec2(d.x(), d.y()),
+                         Sigma(o.z()),
+                         slope_ * d.z(),
+                         Phi(o.z()),
+                         phiRate_ * d.z(),
+                         w0,
+                         w1};
+  profile_.Evaluate(&TwistTrace::Leaf, &trace, tProfile);
+  for (Span& sp : tProfile)
+    for (Boundary* bd : {&sp.in, &sp.out}) {
+      if (!bd->IsSurface()) continue;
+      const uint32_t e = bd->face;
+      bd->leaf = leaf;
+      bd->face = kWall + 2 * e;
+      bd->flipped = false;  // the 2-D difference's flag: the face's own flip bit says it
+      const double dn = Normal(shifted.At(bd->t), bd->face).dot(d);
+      if (bd == &sp.in ? dn > 0 : dn < 0) bd->face += 1;
+    }
+  tSlab.clear();
+  tSlab.push_back(Span{b, t});
+  // The cap first: at an equal t (the rim) the cap is taken.
+  Intersection(tSlab, tProfile, tMerged);
+  for (Span sp : tMerged) {
+    sp.in.t += shift;
+    sp.out.t += shift;
+    out.Append(sp);
+  }
+  out.Clip(range);
+}
+
 bool LinearExtrude::Contains(const Vec3& p) const {
   if (!(p.z() >= z0_ && p.z() <= z1_)) return false;
   const double s = Sigma(p.z());
   if (!(s > 0)) return false;
-  return profile_.Contains(Vec2(p.x() / s, p.y() / s));
+  Vec2 q(p.x() / s, p.y() / s);
+  if (phiRate_ != 0) q = Eigen::Rotation2Dd(Phi(p.z())) * q;
+  return profile_.Contains(q);
 }
 
 Vec3 LinearExtrude::Normal(const Vec3& p, uint32_t face) const {
@@ -92,17 +308,22 @@ Vec3 LinearExtrude::Normal(const Vec3& p, uint32_t face) const {
   if (face == kTop) return Vec3(0, 0, 1);
   const double s = Sigma(p.z());
   if (!(s > 0)) return Vec3(0, 0, 1);  // the apex
-  const Vec2 q(p.x() / s, p.y() / s);
+  // The wall is g(q) = 0 with q = R(phi) (x, y) / sigma; its gradient times sigma is
+  // (R^T n, sigma phi' n . (J q) - (n . q) sigma'), J the quarter turn.
+  const Eigen::Rotation2Dd rot(Phi(p.z()));
+  const Vec2 q = rot * Vec2(p.x() / s, p.y() / s);
   const Vec2 n = profile_.Normal(q, face - kWall);
-  // The wall is g(x / sigma, y / sigma) = 0; its gradient is (n, -(n . q) sigma') / sigma.
-  return Vec3(n.x(), n.y(), -n.dot(q) * slope_);
+  const Vec2 nxy = rot.inverse() * n;
+  const Vec2 jq(-q.y(), q.x());
+  return Vec3(nxy.x(), nxy.y(), s * phiRate_ * n.dot(jq) - n.dot(q) * slope_);
 }
 
 std::string LinearExtrude::ToString() const {
   std::ostringstream s;
   s.precision(17);
   s << "linear_extrude{height " << height_ << ", center " << (center_ ? "true" : "false")
-    << ", scale " << scale_ << ", profile " << profile_.ToString() << "}";
+    << ", scale " << scale_ << ", twist " << twistDegrees_ << ", profile " << profile_.ToString()
+    << "}";
   return s.str();
 }
 

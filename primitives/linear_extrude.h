@@ -5,7 +5,7 @@
 
 namespace csgrt {
 
-// OpenSCAD's linear_extrude without twist: the profile (in the xy plane) swept along +z from
+// OpenSCAD's linear_extrude: the profile (in the xy plane) swept along +z from
 // z0 to z0 + height (z0 = 0, or -height/2 when centred), its cross-section at height fraction f
 // being the profile scaled by sigma(f) = 1 + (scale - 1) f about the z axis. scale 0 is allowed
 // (the top is a point: a pyramid or cone).
@@ -17,17 +17,29 @@ namespace csgrt {
 // increasing in t inside the slab. So the spans are the profile's 2-D spans along that line,
 // intersected with the cap slab, each v mapped back to t = sigma_o v / (1 - sigma_d v).
 //
+// With twist the cross-section at f is also turned by -twist * f (clockwise seen from +z for a
+// positive twist, OpenSCAD's left-hand rule), and the walls are helicoidal. Their crossings are
+// found by root isolation with a proven bound on each element's implicit function F(t) along
+// the ray (a polygon edge's line, an ellipse's quadric, times sigma): on an interval of
+// half-width h around m, |F''| <= M2 (bounded from the ray and the element), so
+// |F'(m)| > M2 h proves F monotone there (one sign change = one root, found by bisection) and
+// |F(m)| > |F'(m)| h + M2 h^2 / 2 (plus F's rounding bound) proves no root. Other intervals are
+// halved down to 2^-40 of the window; one still undecided there holds at most a tangency of
+// that width, taken as a root only if F changes sign across it. The gaps between the roots are
+// classified by point membership, so a root found twice (at a vertex) changes nothing.
+// `slices` does not apply: the walls are the exact helicoids, not OpenSCAD's slices.
+//
 // Faces: kBottom, kTop, and kWall + the profile's face (2 * element + flip) for the walls.
 class LinearExtrude final : public Primitive {
  public:
   enum Face : uint32_t { kBottom = 0, kTop = 1, kWall = 2 };
 
   // Throws std::invalid_argument for a height that is not positive and finite, a scale
-  // component that is negative or not finite, or an empty profile. A scale with unequal
-  // components (a hyperbolic-paraboloid wall) is refused for now, as is twist: neither is
-  // implemented.
+  // component that is negative or not finite, a twist (in degrees) that is not finite, or an
+  // empty profile. A scale with unequal components (walls that are hyperbolic paraboloids) is
+  // refused: it is not implemented yet.
   LinearExtrude(Profile2D profile, double height, bool center = false,
-                const Vec2& scale = Vec2(1, 1));
+                const Vec2& scale = Vec2(1, 1), double twistDegrees = 0);
 
   const char* Name() const override { return "linear_extrude"; }
   Bounds3 Bounds() const override { return bounds_; }
@@ -40,15 +52,24 @@ class LinearExtrude final : public Primitive {
   double height() const { return height_; }
   double z0() const { return z0_; }
   double scale() const { return scale_; }
+  double twist() const { return twistDegrees_; }
+
+  struct TwistTrace;  // the ray's curve in the profile plane, for the twisted walls
 
  private:
   double Sigma(double z) const { return 1 + slope_ * (z - z0_); }
+  // The angle the point at height z is turned by to land in the profile (the inverse of the
+  // cross-section's turn).
+  double Phi(double z) const { return phiRate_ * (z - z0_); }
+  void TwistedSpans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) const;
 
   Profile2D profile_;
   double height_, z0_, z1_;
   double scale_;
-  double slope_;  // (scale - 1) / height: d sigma / dz
+  double slope_;    // (scale - 1) / height: d sigma / dz
+  double phiRate_;  // twist in radians / height: d phi / dz
   bool center_;
+  double twistDegrees_;
   Bounds3 bounds_;
 };
 

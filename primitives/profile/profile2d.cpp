@@ -125,25 +125,27 @@ void EvalNode(const EvalCtx& e, uint32_t n, SpanList& out, size_t level) {
   }
 }
 
+bool LeafContainsImpl(const Data& d, uint32_t leaf, const Vec2& p) {
+  const Data::Leaf& l = d.leaves[leaf];
+  if (l.kind == ProfileElement::kEllipse) {
+    const ProfileElement& el = d.elements[l.first];
+    return (el.inv * (p - el.c)).squaredNorm() <= 1;
+  }
+  // Even-odd: the parity of the edges crossed by the ray from p towards +x (half-open in y).
+  bool inside = false;
+  for (uint32_t i = 0; i < l.count; ++i) {
+    const ProfileElement& el = d.elements[l.first + i];
+    const Vec2 &a = el.a, &b = el.b;
+    if ((a.y() > p.y()) == (b.y() > p.y())) continue;
+    const double x = a.x() + (p.y() - a.y()) / (b.y() - a.y()) * (b.x() - a.x());
+    if (x > p.x()) inside = !inside;
+  }
+  return inside;
+}
+
 bool ContainsNode(const Data& d, uint32_t n, const Vec2& p) {
   const Data::Node& node = d.nodes[n];
-  if (node.op == Data::kLeaf) {
-    const Data::Leaf& l = d.leaves[node.leaf];
-    if (l.kind == ProfileElement::kEllipse) {
-      const ProfileElement& el = d.elements[l.first];
-      return (el.inv * (p - el.c)).squaredNorm() <= 1;
-    }
-    // Even-odd: the parity of the edges crossed by the ray from p towards +x (half-open in y).
-    bool inside = false;
-    for (uint32_t i = 0; i < l.count; ++i) {
-      const ProfileElement& el = d.elements[l.first + i];
-      const Vec2 &a = el.a, &b = el.b;
-      if ((a.y() > p.y()) == (b.y() > p.y())) continue;
-      const double x = a.x() + (p.y() - a.y()) / (b.y() - a.y()) * (b.x() - a.x());
-      if (x > p.x()) inside = !inside;
-    }
-    return inside;
-  }
+  if (node.op == Data::kLeaf) return LeafContainsImpl(d, node.leaf, p);
   if (node.op == Data::kUnion) {
     for (uint32_t c : node.children)
       if (ContainsNode(d, c, p)) return true;
@@ -390,6 +392,10 @@ void Profile2D::Spans(const Vec2& o, const Vec2& d, uint32_t leaf, SpanList& out
       bd->flipped = false;
     }
   }
+}
+
+bool Profile2D::LeafContains(uint32_t leaf, const Vec2& p) const {
+  return LeafContainsImpl(*data_, leaf, p);
 }
 
 bool Profile2D::Contains(const Vec2& p) const {

@@ -154,7 +154,41 @@ TEST(LinearExtrude, ThinWallAndFarAway) {
   EXPECT_TRUE(CheckSolidPrimitive(far, 32, 2000));
 }
 
+TEST(LinearExtrude, TwistTurnsClockwiseSeenFromAbove) {
+  // A thin bar along +x at the bottom is along -y at the top for twist = 90 (the left-hand rule).
+  const LinearExtrude bar(Profile2D::Rectangle(Vec2(0, -0.01), Vec2(1, 0.01)), 1, false, Vec2(1, 1),
+                          90);
+  EXPECT_TRUE(bar.Contains(Vec3(0.5, 0, 0.001)));
+  EXPECT_TRUE(bar.Contains(Vec3(0, -0.5, 0.999)));
+  EXPECT_FALSE(bar.Contains(Vec3(0, 0.5, 0.999)));
+  // Half-way up the section is turned by -45 degrees: a ray along the diagonal x = -y, at
+  // z = 0.5, crosses the whole bar.
+  const Ray r{Vec3(-1, 1, 0.5), Vec3(1, -1, 0) / std::sqrt(2.0)};
+  const SpanList s = Shoot(bar, r);
+  ASSERT_EQ(s.size(), 1u) << s.ToString();
+  EXPECT_NEAR(s[0].in.t, std::sqrt(2.0), 1e-14);
+  EXPECT_NEAR(s[0].out.t, std::sqrt(2.0) + 1, 1e-14);
+}
+
+TEST(LinearExtrude, TwistedCircleOnTheAxisIsTheCylinder) {
+  // Turning a circle about its centre changes nothing: the helicoid root isolation must find
+  // the plain cylinder, with any twist.
+  const Cylinder c(Vec3(0, 0, 0), Vec3(0, 0, 2), 1);
+  EXPECT_TRUE(SameSpans(LinearExtrude(Profile2D::Circle(Vec2(0, 0), 1), 2, false, Vec2(1, 1), 270),
+                        c, 61, 1e-12));
+  EXPECT_TRUE(SameSpans(LinearExtrude(Profile2D::Circle(Vec2(0, 0), 1), 2, false, Vec2(1, 1), -1e4),
+                        c, 62, 1e-12));
+}
+
+TEST(LinearExtrude, TwistedPropertyCheck) {
+  EXPECT_TRUE(CheckSolidPrimitive(LinearExtrude(Mixed(-1), 1.5, false, Vec2(1, 1), 90), 71));
+  EXPECT_TRUE(CheckSolidPrimitive(LinearExtrude(Mixed(-1), 2, true, Vec2(0.5, 0.5), -360), 72));
+  EXPECT_TRUE(CheckSolidPrimitive(LinearExtrude(Mixed(0.2), 1, false, Vec2(0, 0), 720), 73));
+  EXPECT_TRUE(CheckSolidPrimitive(LinearExtrude(Square(-1, 1), 3, true, Vec2(2, 2), 45), 74));
+}
+
 TEST(LinearExtrude, ConstructorValidates) {
+  EXPECT_THROW(LinearExtrude(Square(0, 1), 1, false, Vec2(1, 1), kInf), std::invalid_argument);
   EXPECT_THROW(LinearExtrude(Square(0, 1), 0), std::invalid_argument);
   EXPECT_THROW(LinearExtrude(Square(0, 1), -1), std::invalid_argument);
   EXPECT_THROW(LinearExtrude(Square(0, 1), kInf), std::invalid_argument);
