@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "primitives/local_frame.h"
+#include "primitives/polynomial.h"
 
 namespace csgrt {
 
@@ -16,17 +17,22 @@ LinearExtrude::LinearExtrude(Profile2D profile, double height, bool center, cons
     throw std::invalid_argument("linear_extrude: the height must be positive and finite");
   if (!scale.allFinite() || !(scale.x() >= 0) || !(scale.y() >= 0))
     throw std::invalid_argument("linear_extrude: scale must be finite and not negative");
-  if (scale.x() != scale.y())
+  if (scale.x() != scale.y() && twistDegrees != 0)
     throw std::invalid_argument(
-        "linear_extrude: a scale with unequal x and y components is not supported yet");
+        "linear_extrude: a scale with unequal x and y components and a twist together are not "
+        "supported");
   const Bounds2 pb = profile_.Bounds();
   if (pb.Empty()) throw std::invalid_argument("linear_extrude: the profile is empty");
   scale_ = scale.x();
   z0_ = center ? -0.5 * height : 0;
   z1_ = z0_ + height;
   slope_ = (scale_ - 1) / height;
+  scaleY_ = scale.y();
+  slopeY_ = (scaleY_ - 1) / height;
+  uniform_ = scale_ == scaleY_;
   phiRate_ = twistDegrees * kPi / 180 / height;
-  Vec2 lo = pb.lo.cwiseMin(scale_ * pb.lo), hi = pb.hi.cwiseMax(scale_ * pb.hi);
+  const Vec2 top = pb.lo.cwiseProduct(scale), topHi = pb.hi.cwiseProduct(scale);
+  Vec2 lo = pb.lo.cwiseMin(top), hi = pb.hi.cwiseMax(topHi);
   if (twistDegrees != 0) {
     // Turned cross-sections stay within the disc through the farthest corner.
     const double r = std::max(1.0, scale_) *
@@ -42,13 +48,21 @@ LinearExtrude::LinearExtrude(Profile2D profile, double height, bool center, cons
 
 namespace {
 thread_local SpanList tProfile, tSlab, tMerged;
+
+// Products of polynomials given by ascending coefficients.
+template <int N, int M>
+void PolyMul(const double (&a)[N], const double (&b)[M], double (&c)[N + M - 1]) {
+  for (int i = 0; i < N + M - 1; ++i) c[i] = 0;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < M; ++j) c[i + j] += a[i] * b[j];
 }
+}  // namespace
 
 void LinearExtrude::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) const {
   out.clear();
   if (!ray.IsValid()) return;
   const Vec3& d = ray.d;
-  if (phiRate_ != 0 && d.z() != 0) {
+  if ((phiRate_ != 0 || !uniform_) && d.z() != 0) {
     TwistedSpans(ray, range, leaf, out);
     return;
   }
@@ -65,19 +79,29 @@ void LinearExtrude::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList&
     // v = t / sigma(t) at the caps, where sigma is exactly 1 and scale.
     const double tb = (z0_ - o.z()) / d.z(), tt = (z1_ - o.z()) / d.z();
     const double vb = tb;
-    const double vt = scale_ > 0 ? tt / scale_ : (tt > 0 ? kInf : -kInf);
+    const double vt = !uniform_ ? tt : scale_ > 0 ? tt / scale_ : (tt > 0 ? kInf : -kInf);
     Boundary b{vb, leaf, kBottom}, t{vt, leaf, kTop};
     if (vb < vt)
       slab.push_back(Span{b, t});
     else
       slab.push_back(Span{t, b});
   }
-  const double so = Sigma(o.z());
-  const double sd = slope_ * d.z();
+  double so = Sigma(o.z());
+  double sd = slope_ * d.z();
   if (!(so > 0)) return;
   const Vec2 oxy(o.x(), o.y()), dxy(d.x(), d.y());
   Vec2 c = oxy / so;
   Vec2 dir = dxy - oxy * (sd / so);
+  if (!uniform_) {
+    // Parallel to the caps (the only case here): each axis has its own constant scale, and
+    // the line is parametrized by t itself.
+    const Vec2 inv(1 / so, 1 / SigmaY(o.z()));
+    if (!(inv.y() > 0) || !std::isfinite(inv.y())) return;
+    c = oxy.cwiseProduct(inv);
+    dir = dxy.cwiseProduct(inv);
+    so = 1;
+    sd = 0;
+  }
   if (phiRate_ != 0) {
     // A ray parallel to the caps stays at one height: the cross-section there is the profile
     // turned by a fixed angle, and the 2-D line is turned back instead.
@@ -110,10 +134,57 @@ struct LinearExtrude::TwistTrace {
   Vec2 o, d;
   double so, sd, po, pd;
   double w0, w1;  // the t-window searched
+  bool poly;      // unequal scales (no twist): polynomial roots instead of the isolation
+  double syo, syd;
 
   Vec2 P(double t) const { return o + t * d; }
   double S(double t) const { return so + sd * t; }
-  Vec2 Q(double t) const { return Eigen::Rotation2Dd(po + pd * t) * P(t) / S(t); }
+  Vec2 Q(double t) const {
+    if (poly) return P(t).cwiseQuotient(Vec2(S(t), syo + syd * t));
+    return Eigen::Rotation2Dd(po + pd * t) * P(t) / S(t);
+  }
+
+  // Unequal scales: the element's F as a polynomial in x, t = mid + half x, and its roots.
+  void PolyRoots(const ProfileElement& e, uint32_t id,
+                 std::vector<std::pair<double, uint32_t>>& roots) const {
+    const double mid = 0.5 * (w0 + w1), half = 0.5 * (w1 - w0);
+    const double X[2] = {o.x() + d.x() * mid, d.x() * half},
+                 Y[2] = {o.y() + d.y() * mid, d.y() * half};
+    const double Sx[2] = {so + sd * mid, sd * half}, Sy[2] = {syo + syd * mid, syd * half};
+    double xSy[3], ySx[3], SxSy[3];
+    PolyMul(X, Sy, xSy);
+    PolyMul(Y, Sx, ySx);
+    PolyMul(Sx, Sy, SxSy);
+    double c[5] = {0, 0, 0, 0, 0};
+    int degree;
+    if (e.kind == ProfileElement::kSegment) {
+      // sigma_x sigma_y cross(e, q - a) = ex y sigma_x - ey x sigma_y - sigma_x sigma_y k.
+      const Vec2 ev = e.b - e.a;
+      const double k = ev.x() * e.a.y() - ev.y() * e.a.x();
+      for (int i = 0; i < 3; ++i) c[i] = ev.x() * ySx[i] - ev.y() * xSy[i] - k * SxSy[i];
+      degree = 2;
+    } else {
+      // W = (x sigma_y - cx sigma_x sigma_y, y sigma_x - cy sigma_x sigma_y); W^T S W - (sigma_x
+      // sigma_y)^2.
+      const Mat2 Sm = e.inv.transpose() * e.inv;
+      double W0[3], W1[3];
+      for (int i = 0; i < 3; ++i) {
+        W0[i] = xSy[i] - e.c.x() * SxSy[i];
+        W1[i] = ySx[i] - e.c.y() * SxSy[i];
+      }
+      double W00[5], W01[5], W11[5], SS[5];
+      PolyMul(W0, W0, W00);
+      PolyMul(W0, W1, W01);
+      PolyMul(W1, W1, W11);
+      PolyMul(SxSy, SxSy, SS);
+      for (int i = 0; i < 5; ++i)
+        c[i] = Sm(0, 0) * W00[i] + 2 * Sm(0, 1) * W01[i] + Sm(1, 1) * W11[i] - SS[i];
+      degree = 4;
+    }
+    PolyRoot r[4];
+    const int n = RealRootsInInterval(c, degree, -1, 1, r);
+    for (int i = 0; i < n; ++i) roots.emplace_back(mid + half * r[i].x, id);
+  }
 
   // F, F' and a bound on |F''| over [l, r] (and F's rounding bound at t) for one element.
   struct Eval {
@@ -215,11 +286,12 @@ void LinearExtrude::TwistTrace::Leaf(const void* ctx, uint32_t leaf, SpanList& o
   for (uint32_t i = 0; i < count; ++i) {
     const ProfileElement& e = tr.profile->Element(first + i);
     const size_t before = roots.size();
-    for (int k = 0; k < pieces; ++k) {
+    for (int k = 0; k < pieces && !tr.poly; ++k) {
       const double l = tr.w0 + (tr.w1 - tr.w0) * k / pieces;
       const double r = k + 1 == pieces ? tr.w1 : tr.w0 + (tr.w1 - tr.w0) * (k + 1) / pieces;
       tr.Isolate(e, first + i, l, r, hmin, roots);
     }
+    if (tr.poly) tr.PolyRoots(e, first + i, roots);
     if (e.kind != ProfileElement::kSegment) continue;
     // Keep the roots on the segment (a hair beyond its ends, so a crossing at a vertex is found
     // by at least one of its edges; the membership classification absorbs duplicates).
@@ -270,7 +342,10 @@ void LinearExtrude::TwistedSpans(const Ray& ray, TRange range, uint32_t leaf, Sp
                          Phi(o.z()),
                          phiRate_ * d.z(),
                          w0,
-                         w1};
+                         w1,
+                         !uniform_,
+                         SigmaY(o.z()),
+                         slopeY_ * d.z()};
   profile_.Evaluate(&TwistTrace::Leaf, &trace, tProfile);
   for (Span& sp : tProfile)
     for (Boundary* bd : {&sp.in, &sp.out}) {
@@ -296,9 +371,9 @@ void LinearExtrude::TwistedSpans(const Ray& ray, TRange range, uint32_t leaf, Sp
 
 bool LinearExtrude::Contains(const Vec3& p) const {
   if (!(p.z() >= z0_ && p.z() <= z1_)) return false;
-  const double s = Sigma(p.z());
-  if (!(s > 0)) return false;
-  Vec2 q(p.x() / s, p.y() / s);
+  const double s = Sigma(p.z()), sy = SigmaY(p.z());
+  if (!(s > 0) || !(sy > 0)) return false;
+  Vec2 q(p.x() / s, p.y() / sy);
   if (phiRate_ != 0) q = Eigen::Rotation2Dd(Phi(p.z())) * q;
   return profile_.Contains(q);
 }
@@ -307,6 +382,16 @@ Vec3 LinearExtrude::Normal(const Vec3& p, uint32_t face) const {
   if (face == kBottom) return Vec3(0, 0, -1);
   if (face == kTop) return Vec3(0, 0, 1);
   const double s = Sigma(p.z());
+  if (!uniform_) {
+    // g(x / sigma_x, y / sigma_y) = 0: the gradient is (n_x / sigma_x, n_y / sigma_y,
+    // -(n_x q_x sigma_x' / sigma_x + n_y q_y sigma_y' / sigma_y)).
+    const double sy = SigmaY(p.z());
+    if (!(s > 0) || !(sy > 0)) return Vec3(0, 0, 1);  // the top collapsed to a segment
+    const Vec2 q(p.x() / s, p.y() / sy);
+    const Vec2 n = profile_.Normal(q, face - kWall);
+    return Vec3(n.x() / s, n.y() / sy,
+                -(n.x() * q.x() * slope_ / s + n.y() * q.y() * slopeY_ / sy));
+  }
   if (!(s > 0)) return Vec3(0, 0, 1);  // the apex
   // The wall is g(q) = 0 with q = R(phi) (x, y) / sigma; its gradient times sigma is
   // (R^T n, sigma phi' n . (J q) - (n . q) sigma'), J the quarter turn.
@@ -322,8 +407,8 @@ std::string LinearExtrude::ToString() const {
   std::ostringstream s;
   s.precision(17);
   s << "linear_extrude{height " << height_ << ", center " << (center_ ? "true" : "false")
-    << ", scale " << scale_ << ", twist " << twistDegrees_ << ", profile " << profile_.ToString()
-    << "}";
+    << ", scale " << scale_ << (uniform_ ? "" : " ") << (uniform_ ? "" : std::to_string(scaleY_))
+    << ", twist " << twistDegrees_ << ", profile " << profile_.ToString() << "}";
   return s.str();
 }
 

@@ -27,6 +27,10 @@ namespace csgrt {
 // halved down to 2^-40 of the window; one still undecided there holds at most a tangency of
 // that width, taken as a root only if F changes sign across it. The gaps between the roots are
 // classified by point membership, so a root found twice (at a vertex) changes nothing.
+// A scale with unequal components (no twist) makes x / sigma_x and y / sigma_y rational in t:
+// a polygon edge's implicit function times sigma_x sigma_y is a quadratic in t (the wall is a
+// hyperbolic paraboloid), an ellipse's a quartic; their roots are isolated in the window
+// (primitives/polynomial.h) and the gaps classified by membership as for twist.
 // `slices` does not apply: the walls are the exact helicoids, not OpenSCAD's slices.
 //
 // Faces: kBottom, kTop, and kWall + the profile's face (2 * element + flip) for the walls.
@@ -36,8 +40,8 @@ class LinearExtrude final : public Primitive {
 
   // Throws std::invalid_argument for a height that is not positive and finite, a scale
   // component that is negative or not finite, a twist (in degrees) that is not finite, or an
-  // empty profile. A scale with unequal components (walls that are hyperbolic paraboloids) is
-  // refused: it is not implemented yet.
+  // empty profile. A scale with unequal components together with a twist is refused (not
+  // implemented).
   LinearExtrude(Profile2D profile, double height, bool center = false,
                 const Vec2& scale = Vec2(1, 1), double twistDegrees = 0);
 
@@ -51,13 +55,14 @@ class LinearExtrude final : public Primitive {
   const Profile2D& profile() const { return profile_; }
   double height() const { return height_; }
   double z0() const { return z0_; }
-  double scale() const { return scale_; }
+  Vec2 scale() const { return Vec2(scale_, scaleY_); }
   double twist() const { return twistDegrees_; }
 
   struct TwistTrace;  // the ray's curve in the profile plane, for the twisted walls
 
  private:
   double Sigma(double z) const { return 1 + slope_ * (z - z0_); }
+  double SigmaY(double z) const { return 1 + slopeY_ * (z - z0_); }
   // The angle the point at height z is turned by to land in the profile (the inverse of the
   // cross-section's turn).
   double Phi(double z) const { return phiRate_ * (z - z0_); }
@@ -66,7 +71,9 @@ class LinearExtrude final : public Primitive {
   Profile2D profile_;
   double height_, z0_, z1_;
   double scale_;
-  double slope_;    // (scale - 1) / height: d sigma / dz
+  double slope_;  // (scale - 1) / height: d sigma / dz (x; the only one when uniform)
+  double scaleY_, slopeY_;
+  bool uniform_;    // equal scale components: the projective-line path
   double phiRate_;  // twist in radians / height: d phi / dz
   bool center_;
   double twistDegrees_;

@@ -187,13 +187,34 @@ TEST(LinearExtrude, TwistedPropertyCheck) {
   EXPECT_TRUE(CheckSolidPrimitive(LinearExtrude(Square(-1, 1), 3, true, Vec2(2, 2), 45), 74));
 }
 
+TEST(LinearExtrude, UnequalScales) {
+  // [-1, 1]^2 scaled by (0.5, 1) over height 2: at height z the half-width in x is 1 - z / 4.
+  const LinearExtrude e(Square(-1, 1), 2, false, Vec2(0.5, 1));
+  SpanList s = Shoot(e, Ray{Vec3(0.8, 0.3, -1), Vec3(0, 0, 1)});
+  ASSERT_EQ(s.size(), 1u) << s.ToString();
+  EXPECT_NEAR(s[0].in.t, 1, 1e-15);
+  EXPECT_NEAR(s[0].out.t, 1.8, 1e-15);  // x = 1 - z / 4 at z = 0.8
+  EXPECT_EQ(s[0].in.face, uint32_t(LinearExtrude::kBottom));
+  const Vec3 n = e.Normal(Vec3(0.8, 0.3, 0.8), s[0].out.face).normalized();
+  EXPECT_NEAR(n.x(), 4 / std::sqrt(17.0), 1e-14);  // the wall x = 1 - z / 4: normal (4, 0, 1)
+  EXPECT_NEAR(n.z(), 1 / std::sqrt(17.0), 1e-14);
+  s = Shoot(e, Ray{Vec3(-5, 0.2, 1), Vec3(1, 0, 0)});  // parallel to the caps, at z = 1
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].in.t, 4.25);
+  EXPECT_EQ(s[0].out.t, 5.75);
+  EXPECT_TRUE(CheckSolidPrimitive(e, 81, 2000));
+  EXPECT_TRUE(CheckSolidPrimitive(LinearExtrude(Mixed(-1), 1.5, true, Vec2(0.5, 2)), 82));
+  EXPECT_TRUE(CheckSolidPrimitive(LinearExtrude(Mixed(-1), 1, false, Vec2(0, 1)), 83));
+  EXPECT_TRUE(CheckSolidPrimitive(LinearExtrude(Mixed(0.3), 2, false, Vec2(1.5, 0.3)), 84));
+}
+
 TEST(LinearExtrude, ConstructorValidates) {
   EXPECT_THROW(LinearExtrude(Square(0, 1), 1, false, Vec2(1, 1), kInf), std::invalid_argument);
   EXPECT_THROW(LinearExtrude(Square(0, 1), 0), std::invalid_argument);
   EXPECT_THROW(LinearExtrude(Square(0, 1), -1), std::invalid_argument);
   EXPECT_THROW(LinearExtrude(Square(0, 1), kInf), std::invalid_argument);
   EXPECT_THROW(LinearExtrude(Square(0, 1), 1, false, Vec2(-1, -1)), std::invalid_argument);
-  EXPECT_THROW(LinearExtrude(Square(0, 1), 1, false, Vec2(1, 2)), std::invalid_argument);
+  EXPECT_THROW(LinearExtrude(Square(0, 1), 1, false, Vec2(1, 2), 30), std::invalid_argument);
   EXPECT_NE(LinearExtrude(Square(0, 1), 1).ToString().find("linear_extrude"), std::string::npos);
 }
 
