@@ -313,6 +313,52 @@ TEST(RotateExtrude, FarFromTheOrigin) {
   EXPECT_NEAR(s[0].out.t, 10 + h, 1e-6);
 }
 
+TEST(RotateExtrude, EdgeCases) {
+  const RotateExtrude tube(Profile2D::Rectangle(Vec2(1, 0), Vec2(2, 3)));
+  // Through the vertex circle r = 2, z = 3 from outside, along the direction that only touches
+  // it: nothing; through the vertex circle r = 1, z = 0 into the solid: the span starts there.
+  EXPECT_TRUE(Shoot(tube, Ray{Vec3(1, 0, 4), Vec3(1, 0, -1)}).empty());
+  SpanList s = Shoot(tube, Ray{Vec3(-4, 0, 5), Vec3(1, 0, -1)});  // the corner, then the inside
+  ASSERT_EQ(s.size(), 1u) << s.ToString();
+  EXPECT_EQ(s[0].in.t, 2);
+  EXPECT_NEAR(s[0].out.t, 3, 1e-15);
+  s = Shoot(tube, Ray{Vec3(1, 0, 0), Vec3(1, 0, 1)});
+  ASSERT_EQ(s.size(), 1u) << s.ToString();
+  EXPECT_EQ(s[0].in.t, 0);
+  EXPECT_NEAR(s[0].out.t, 1, 1e-15);
+  // In the plane of a cap (z = 0 and z = 3): a measure-zero set, never a partial piece.
+  for (double z : {0.0, 3.0}) {
+    s = Shoot(tube, Ray{Vec3(-5, 0.3, z), Vec3(1, 0, 0)});
+    EXPECT_TRUE(s.empty() || s.size() == 2) << s.ToString();
+  }
+  // Along the outer wall (vertical, at r = 2): the same.
+  s = Shoot(tube, Ray{Vec3(2, 0, -1), Vec3(0, 0, 1)});
+  EXPECT_TRUE(s.empty() || (s.size() == 1 && s[0].in.t == 1 && s[0].out.t == 4)) << s.ToString();
+  // A wall 1e-6 thick keeps its sliver; a grazing ray just inside the outer radius its chord.
+  const RotateExtrude shell(Profile2D::Rectangle(Vec2(1, 0), Vec2(1 + 1e-6, 1)));
+  s = Shoot(shell, Ray{Vec3(-5, 0, 0.5), Vec3(1, 0, 0)});
+  ASSERT_EQ(s.size(), 2u) << s.ToString();
+  EXPECT_NEAR(s[0].out.t - s[0].in.t, 1e-6, 1e-14);
+  EXPECT_TRUE(CheckSolidPrimitive(shell, 91, 2000));
+  s = Shoot(tube, Ray{Vec3(-5, 2 * (1 - 1e-9), 1), Vec3(1, 0, 0)});
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NEAR(s[0].out.t - s[0].in.t, 2 * std::sqrt(4 - 4 * (1 - 1e-9) * (1 - 1e-9)), 1e-12);
+  EXPECT_TRUE(Shoot(tube, Ray{Vec3(-5, 2, 1), Vec3(1, 0, 0)}).empty());  // tangent
+  // A circle touching the axis (a horn torus) and one centred on it (a ball).
+  EXPECT_TRUE(CheckSolidPrimitive(RotateExtrude(Profile2D::Circle(Vec2(1, 0), 1)), 92, 2000));
+  const RotateExtrude ball(Profile2D::Intersection(
+      {Profile2D::Circle(Vec2(0, 0), 1), Profile2D::Rectangle(Vec2(0, -1), Vec2(1, 1))}));
+  s = Shoot(ball, Ray{Vec3(-3, 0.6, 0), Vec3(1, 0, 0)});
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NEAR(s[0].in.t, 2.2, 1e-15);
+  EXPECT_NEAR(s[0].out.t, 3.8, 1e-15);
+  // A wedge half-plane along the ray: measure zero, no partial piece.
+  const RotateExtrude half(Profile2D::Rectangle(Vec2(1, 0), Vec2(2, 1)), 180);
+  s = Shoot(half, Ray{Vec3(-5, 0, 0.5), Vec3(1, 0, 0)});
+  EXPECT_TRUE(s.empty() || s.size() == 2) << s.ToString();
+  EXPECT_TRUE(CheckSolidPrimitive(half, 93, 2000));
+}
+
 TEST(RotateExtrude, ConstructorValidates) {
   EXPECT_THROW(RotateExtrude(Profile2D::Rectangle(Vec2(-1, 0), Vec2(1, 1))), std::invalid_argument);
   EXPECT_THROW(RotateExtrude(Square(1, 2), 0), std::invalid_argument);
