@@ -237,23 +237,36 @@ struct LinearExtrude::TwistTrace {
     const Eval em = F(e, m);
     const double m2 = M2(e, l, r);
     if (std::abs(em.df) > m2 * h) {
-      // Monotone on [l, r]: a root exactly when the ends differ in sign; bisect to it.
-      double fl = F(e, l).f, fr = F(e, r).f;
+      // Monotone on [l, r]: a root exactly when the ends differ in sign. Newton steps from the
+      // midpoint, kept inside the shrinking bracket (bisection when a step leaves it).
+      double fl = F(e, l).f;
+      const double fr = F(e, r).f;
       if ((fl < 0) == (fr < 0)) return;
-      double a = l, b = r;
-      for (int it = 0; it < 200 && a < b; ++it) {
-        const double mid = 0.5 * (a + b);
-        if (!(mid > a && mid < b)) break;
-        const double fm = F(e, mid).f;
-        if ((fm < 0) == (fl < 0)) {
-          a = mid;
-          fl = fm;
+      double a = l, b = r, x = m;
+      Eval ex = em;
+      for (int it = 0; it < 100 && a < b; ++it) {
+        if (ex.f == 0) {
+          a = b = x;
+          break;
+        }
+        if ((ex.f < 0) == (fl < 0)) {
+          a = x;
+          fl = ex.f;
         } else {
-          b = mid;
-          fr = fm;
+          b = x;
+        }
+        double next = ex.df != 0 ? x - ex.f / ex.df : 0.5 * (a + b);
+        if (!(next > a && next < b)) next = 0.5 * (a + b);
+        if (!(next > a && next < b)) break;  // the bracket is one ulp wide
+        const bool converged = std::abs(next - x) <= 4 * kMachineEpsilon * std::abs(x);
+        x = next;
+        ex = F(e, x);
+        if (converged) {
+          a = b = x;
+          break;
         }
       }
-      roots.emplace_back(0.5 * (a + b), id);
+      roots.emplace_back(a == b ? a : x, id);
       return;
     }
     if (std::abs(em.f) > std::abs(em.df) * h + 0.5 * m2 * h * h + em.err) return;  // no root
