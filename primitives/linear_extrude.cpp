@@ -1,5 +1,6 @@
 #include "primitives/linear_extrude.h"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -283,7 +284,14 @@ struct LinearExtrude::TwistTrace {
 
 namespace {
 thread_local std::vector<std::pair<double, uint32_t>> tRoots;
+
+double DistanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + u * ab - p).norm();
 }
+}  // namespace
 
 void LinearExtrude::TwistTrace::Leaf(const void* ctx, uint32_t leaf, SpanList& out) {
   const TwistTrace& tr = *static_cast<const TwistTrace*>(ctx);
@@ -299,9 +307,25 @@ void LinearExtrude::TwistTrace::Leaf(const void* ctx, uint32_t leaf, SpanList& o
   for (uint32_t i = 0; i < count; ++i) {
     const ProfileElement& e = tr.profile->Element(first + i);
     const size_t before = roots.size();
+    // The turn keeps |q| = |p| / sigma: a piece whose radii miss the element's is root-free.
+    double elo, ehi;
+    if (e.kind == ProfileElement::kSegment) {
+      elo = DistanceToSegment(Vec2::Zero(), e.a, e.b);
+      ehi = std::max(e.a.norm(), e.b.norm());
+    } else {
+      const double ext = e.m.norm();  // Frobenius >= the largest semi-axis
+      elo = std::max(0.0, e.c.norm() - ext);
+      ehi = e.c.norm() + ext;
+    }
+    elo *= 1 - 1e-9;
+    ehi *= 1 + 1e-9;
     for (int k = 0; k < pieces && !tr.poly; ++k) {
       const double l = tr.w0 + (tr.w1 - tr.w0) * k / pieces;
       const double r = k + 1 == pieces ? tr.w1 : tr.w0 + (tr.w1 - tr.w0) * (k + 1) / pieces;
+      const double smin = std::min(tr.S(l), tr.S(r)), smax = std::max(tr.S(l), tr.S(r));
+      const double rlo = DistanceToSegment(Vec2::Zero(), tr.P(l), tr.P(r)) / smax;
+      const double rhi = smin > 0 ? std::max(tr.P(l).norm(), tr.P(r).norm()) / smin : kInf;
+      if (rhi < elo || rlo > ehi) continue;
       tr.Isolate(e, first + i, l, r, hmin, roots);
     }
     if (tr.poly) tr.PolyRoots(e, first + i, roots);
