@@ -6,6 +6,9 @@
 
 #include "primitives/local_frame.h"
 #include "primitives/polynomial.h"
+#include "primitives/tessellate.h"
+
+#include <Eigen/SVD>
 
 namespace csgrt {
 
@@ -447,6 +450,118 @@ std::string LinearExtrude::ToString() const {
     << ", scale " << scale_ << (uniform_ ? "" : " ") << (uniform_ ? "" : std::to_string(scaleY_))
     << ", twist " << twistDegrees_ << ", profile " << profile_.ToString() << "}";
   return s.str();
+}
+
+}  // namespace csgrt
+
+namespace csgrt {
+
+// Tessellation: a prism (or frustum, or pyramid for scale 0) over a convex ring.
+//
+// The ring is the polygon's vertices (collinear ones dropped, counter-clockwise), or for an
+// ellipse c + M rho (cos a_k, sin a_k), a_k = 2 pi k / n, with rho = 1 (inscribed: an inner mesh,
+// since M maps the inscribed n-gon into the ellipse) or rho = 1 / cos(pi / n) (circumscribed:
+// outer). Caps are fans from ring vertex 0; walls join the ring to its copy scaled by `scale`,
+// each quad planar (the true wall through the two edges is a plane through the apex).
+// Deviation: in the unit circle's frame the ring's boundary lies between the distance of each
+// chord from the origin and its end radii, so it is within h = max |1 - that| of the unit
+// circle; M stretches by at most its largest singular value and every cross-section is the
+// base scaled by sigma <= max(1, scale): deviation = max(1, scale) * |M|_2 * h. A polygon ring
+// is the profile itself; its only error is the rounding of the scaled top, bounded by
+// gamma(1) * scale * max |v|.
+Tessellation LinearExtrude::Tessellate(int level, TessellationSide side, const Bounds3&) const {
+  if (phiRate_ != 0 || !uniform_)
+    throw std::invalid_argument("tessellate: " + std::string(Name()) +
+                                " with a twist or unequal scales has no tessellation yet");
+  if (profile_.LeafCount() != 1)
+    throw std::invalid_argument("tessellate: " + std::string(Name()) +
+                                " of a composite profile has no tessellation yet");
+  uint32_t first, count;
+  profile_.LeafElements(0, &first, &count);
+  std::vector<Vec2> ring;
+  double deviation = 0;
+  if (count == 0) throw std::invalid_argument("tessellate: empty profile");
+  const ProfileElement& e0 = profile_.Element(first);
+  if (e0.kind == ProfileElement::kEllipse) {
+    const int n = 8 << level;
+    const double rho = side == TessellationSide::kOuter ? 1 / std::cos(kPi / n) : 1.0;
+    const bool flip = e0.m.determinant() < 0;
+    for (int k = 0; k < n; ++k) {
+      const double a = 2 * kPi * (flip ? n - k : k) / n;
+      ring.push_back(e0.c + e0.m * Vec2(rho * std::cos(a), rho * std::sin(a)));
+    }
+    double h = 0;
+    for (int k = 0; k < n; ++k) {
+      const Vec2 ua = e0.inv * (ring[k] - e0.c), ub = e0.inv * (ring[(k + 1) % n] - e0.c);
+      const Vec2 ab = ub - ua;
+      const double u = std::clamp(-ua.dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      h = std::max({h, std::abs(1 - ua.norm()), std::abs(1 - (ua + u * ab).norm())});
+    }
+    const double norm2 = Eigen::JacobiSVD<Mat2>(e0.m).singularValues()(0);
+    deviation = std::max(1.0, scale_) * norm2 * h;
+  } else {
+    // One closed path, convex, wound once.
+    for (uint32_t i = 0; i < count; ++i) {
+      const ProfileElement& e = profile_.Element(first + i);
+      if (e.b != profile_.Element(first + (i + 1) % count).a)
+        throw std::invalid_argument("tessellate: " + std::string(Name()) +
+                                    " of a polygon with several paths has no tessellation yet");
+      ring.push_back(e.a);
+    }
+    double turn = 0, area = 0;
+    std::vector<Vec2> strict;
+    for (size_t i = 0; i < ring.size(); ++i) {
+      const Vec2& p = ring[(i + ring.size() - 1) % ring.size()];
+      const Vec2& v = ring[i];
+      const Vec2& q = ring[(i + 1) % ring.size()];
+      const Vec2 a = v - p, b = q - v;
+      const double cr = a.x() * b.y() - a.y() * b.x();
+      turn += std::atan2(cr, a.dot(b));
+      area += v.x() * q.y() - v.y() * q.x();
+      if (cr != 0) strict.push_back(v);
+    }
+    if (area < 0) {
+      std::reverse(strict.begin(), strict.end());
+      turn = -turn;
+    }
+    ring = strict;
+    bool convex = ring.size() >= 3 && std::abs(turn - 2 * kPi) < 1e-6;
+    for (size_t i = 0; convex && i < ring.size(); ++i) {
+      const Vec2 a = ring[(i + 1) % ring.size()] - ring[i];
+      const Vec2 b = ring[(i + 2) % ring.size()] - ring[(i + 1) % ring.size()];
+      convex = a.x() * b.y() - a.y() * b.x() > 0;
+    }
+    if (!convex)
+      throw std::invalid_argument("tessellate: " + std::string(Name()) +
+                                  " of a non-convex polygon has no tessellation yet");
+    double vmax = 0;
+    for (const Vec2& v : ring) vmax = std::max(vmax, v.cwiseAbs().maxCoeff());
+    deviation = scale_ == 1 ? 0 : Gamma(1) * scale_ * vmax;
+  }
+  Tessellation out;
+  PolyMesh& m = out.mesh;
+  const uint32_t n = uint32_t(ring.size());
+  for (const Vec2& v : ring) m.vertices.push_back(Vec3(v.x(), v.y(), z0_));
+  if (scale_ > 0)
+    for (const Vec2& v : ring) m.vertices.push_back(Vec3(scale_ * v.x(), scale_ * v.y(), z1_));
+  else
+    m.vertices.push_back(Vec3(0, 0, z1_));  // the apex
+  for (uint32_t k = 1; k + 1 < n; ++k) {
+    m.triangles.push_back({0, k + 1, k});                          // bottom, facing -z
+    if (scale_ > 0) m.triangles.push_back({n, n + k, n + k + 1});  // top, facing +z
+  }
+  for (uint32_t k = 0; k < n; ++k) {
+    const uint32_t k1 = (k + 1) % n;
+    if (scale_ > 0) {
+      m.triangles.push_back({k, k1, n + k1});
+      m.triangles.push_back({k, n + k1, n + k});
+    } else {
+      m.triangles.push_back({k, k1, n});
+    }
+  }
+  out.deviation = deviation;
+  out.exact = deviation == 0 && e0.kind == ProfileElement::kSegment;
+  return out;
 }
 
 }  // namespace csgrt

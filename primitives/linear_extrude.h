@@ -60,6 +60,13 @@ class LinearExtrude final : public Primitive {
 
   struct TwistTrace;  // the ray's curve in the profile plane, for the twisted walls
 
+ protected:
+  // A closed mesh for the CGAL reference, for now only where it is simple and its deviation is
+  // proven: a uniform scale, no twist, and a profile that is one convex polygon (exact) or one
+  // ellipse (an inscribed or circumscribed 8 * 2^level-gon; deviation computed from the
+  // vertices). Anything else is refused (std::invalid_argument), naming what is missing.
+  Tessellation Tessellate(int level, TessellationSide side, const Bounds3& clip) const override;
+
  private:
   double Sigma(double z) const { return 1 + slope_ * (z - z0_); }
   double SigmaY(double z) const { return 1 + slopeY_ * (z - z0_); }

@@ -5,10 +5,13 @@
 // the axis, walls 1e-6 thick, solids 1e6 from the origin.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "primitives/cone.h"
 #include "primitives/linear_extrude.h"
 #include "primitives/property_check.h"
 #include "primitives/rotate_extrude.h"
+#include "primitives/tessellate.h"
 #include "primitives/test_util.h"
 #include "primitives/torus.h"
 
@@ -216,6 +219,67 @@ TEST(LinearExtrude, ConstructorValidates) {
   EXPECT_THROW(LinearExtrude(Square(0, 1), 1, false, Vec2(-1, -1)), std::invalid_argument);
   EXPECT_THROW(LinearExtrude(Square(0, 1), 1, false, Vec2(1, 2), 30), std::invalid_argument);
   EXPECT_NE(LinearExtrude(Square(0, 1), 1).ToString().find("linear_extrude"), std::string::npos);
+}
+
+// A closed, consistently oriented mesh: every directed edge once, its reverse once.
+::testing::AssertionResult Closed(const PolyMesh& m) {
+  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  for (const auto& t : m.triangles)
+    for (int i = 0; i < 3; ++i) ++edges[{t[i], t[(i + 1) % 3]}];
+  for (const auto& [e, n] : edges)
+    if (n != 1 || edges.count({e.second, e.first}) != 1 || edges.at({e.second, e.first}) != 1)
+      return ::testing::AssertionFailure() << "edge " << e.first << "-" << e.second;
+  return ::testing::AssertionSuccess();
+}
+
+double Volume(const PolyMesh& m) {
+  double v = 0;
+  for (const auto& t : m.triangles)
+    v += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]])) / 6;
+  return v;
+}
+
+TEST(LinearExtrude, TessellatesConvexPolygonsAndEllipses) {
+  const Bounds3 clip(Vec3(-10, -10, -10), Vec3(10, 10, 10));
+  // A frustum over [-1, 1]^2 (clockwise, with a collinear point): V = A h (1 + s + s^2) / 3.
+  const LinearExtrude frustum(Profile2D::Polygon({{{-1, -1}, {-1, 1}, {1, 1}, {1, 0}, {1, -1}}}), 2,
+                              true, Vec2(0.5, 0.5));
+  Tessellation t = Tessellate(frustum, 0, TessellationSide::kOnSurface, clip);
+  EXPECT_TRUE(Closed(t.mesh));
+  EXPECT_NEAR(Volume(t.mesh), 4 * 2 * 1.75 / 3, 1e-14);
+  EXPECT_LE(t.deviation, 1e-15);
+  const LinearExtrude pyramid(Square(-1, 1), 3, false, Vec2(0, 0));
+  t = Tessellate(pyramid, 0, TessellationSide::kOnSurface, clip);
+  EXPECT_TRUE(Closed(t.mesh));
+  EXPECT_NEAR(Volume(t.mesh), 4.0, 1e-14);
+  EXPECT_TRUE(t.exact);
+  // A circle of radius 2: the inner and outer meshes bracket the cylinder, within the bound.
+  const LinearExtrude cyl(Profile2D::Circle(Vec2(0.5, 0), 2), 1);
+  for (int level : {0, 2}) {
+    const int n = 8 << level;
+    const Tessellation in = Tessellate(cyl, level, TessellationSide::kInner, clip);
+    const Tessellation out = Tessellate(cyl, level, TessellationSide::kOuter, clip);
+    EXPECT_TRUE(Closed(in.mesh));
+    EXPECT_TRUE(Closed(out.mesh));
+    EXPECT_LT(Volume(in.mesh), 4 * kPi);
+    EXPECT_GT(Volume(out.mesh), 4 * kPi);
+    EXPECT_NEAR(in.deviation, 2 * (1 - std::cos(kPi / n)), 1e-13);
+    EXPECT_NEAR(out.deviation, 2 * (1 / std::cos(kPi / n) - 1), 1e-13);
+    for (const Vec3& v : in.mesh.vertices)
+      EXPECT_LE((v.head<2>() - Vec2(0.5, 0)).norm(), 2 + 1e-15);
+  }
+  // What has no tessellation yet says so.
+  EXPECT_THROW(Tessellate(LinearExtrude(Mixed(-1), 1), 0, TessellationSide::kOnSurface, clip),
+               std::invalid_argument);
+  EXPECT_THROW(
+      Tessellate(LinearExtrude(Profile2D::Polygon({{{0, 0}, {2, 0}, {1, 0.5}, {1, 2}}}), 1), 0,
+                 TessellationSide::kOnSurface, clip),
+      std::invalid_argument);
+  EXPECT_THROW(Tessellate(LinearExtrude(Square(0, 1), 1, false, Vec2(1, 1), 30), 0,
+                          TessellationSide::kOnSurface, clip),
+               std::invalid_argument);
+  EXPECT_THROW(Tessellate(RotateExtrude(Square(1, 2)), 0, TessellationSide::kOnSurface, clip),
+               std::invalid_argument);
 }
 
 // --- rotate_extrude --------------------------------------------------------------------------
