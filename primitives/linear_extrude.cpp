@@ -65,6 +65,8 @@ void PolyMul(const double (&a)[N], const double (&b)[M], double (&c)[N + M - 1])
 void LinearExtrude::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) const {
   out.clear();
   if (!ray.IsValid()) return;
+  double bt0, bt1;
+  if (!bounds_.IntersectP(ray, range, &bt0, &bt1)) return;  // the (padded) bounds are missed
   const Vec3& d = ray.d;
   if ((phiRate_ != 0 || !uniform_) && d.z() != 0) {
     TwistedSpans(ray, range, leaf, out);
