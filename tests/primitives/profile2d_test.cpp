@@ -122,6 +122,23 @@ TEST(Profile2D, BooleansUseTheMergeTieRules) {
   EXPECT_DOUBLE_EQ(s[1].in.t, 4);
 }
 
+TEST(Profile2D, MirroredProfilesKeepOutwardNormals) {
+  // A mirror reverses every edge's direction (its own normal turns inward) and flips an
+  // ellipse's map; the normals at span ends must still point out.
+  Mat2 mirror;
+  mirror << -1, 0.3, 0, 1;
+  const Profile2D p = Profile2D::Union({kSquare, Profile2D::Circle(Vec2(3, 1), 0.8)})
+                          .Transformed(mirror, Vec2(1, 0));
+  const Vec2 o(-10, 1.1), d(1, 0);
+  const SpanList s = Line(p, o, d);
+  ASSERT_EQ(s.size(), 2u) << s.ToString();
+  for (const Span& sp : s) {
+    EXPECT_LT(p.Normal(o + sp.in.t * d, sp.in.face).dot(d), 0);
+    EXPECT_GT(p.Normal(o + sp.out.t * d, sp.out.face).dot(d), 0);
+    EXPECT_TRUE(p.Contains(o + 0.5 * (sp.in.t + sp.out.t) * d));
+  }
+}
+
 TEST(Profile2D, FarLinesKeepRelativeAccuracy) {
   const Profile2D c = Profile2D::Circle(Vec2(1e6, 1e6), 1);
   const SpanList s = Line(c, Vec2(0, 1e6), Vec2(1, 0));
