@@ -502,40 +502,10 @@ Tessellation LinearExtrude::Tessellate(int level, TessellationSide side, const B
     const double norm2 = Eigen::JacobiSVD<Mat2>(e0.m).singularValues()(0);
     deviation = std::max(1.0, scale_) * norm2 * h;
   } else {
-    // One closed path, convex, wound once.
-    for (uint32_t i = 0; i < count; ++i) {
-      const ProfileElement& e = profile_.Element(first + i);
-      if (e.b != profile_.Element(first + (i + 1) % count).a)
-        throw std::invalid_argument("tessellate: " + std::string(Name()) +
-                                    " of a polygon with several paths has no tessellation yet");
-      ring.push_back(e.a);
-    }
-    double turn = 0, area = 0;
-    std::vector<Vec2> strict;
-    for (size_t i = 0; i < ring.size(); ++i) {
-      const Vec2& p = ring[(i + ring.size() - 1) % ring.size()];
-      const Vec2& v = ring[i];
-      const Vec2& q = ring[(i + 1) % ring.size()];
-      const Vec2 a = v - p, b = q - v;
-      const double cr = a.x() * b.y() - a.y() * b.x();
-      turn += std::atan2(cr, a.dot(b));
-      area += v.x() * q.y() - v.y() * q.x();
-      if (cr != 0) strict.push_back(v);
-    }
-    if (area < 0) {
-      std::reverse(strict.begin(), strict.end());
-      turn = -turn;
-    }
-    ring = strict;
-    bool convex = ring.size() >= 3 && std::abs(turn - 2 * kPi) < 1e-6;
-    for (size_t i = 0; convex && i < ring.size(); ++i) {
-      const Vec2 a = ring[(i + 1) % ring.size()] - ring[i];
-      const Vec2 b = ring[(i + 2) % ring.size()] - ring[(i + 1) % ring.size()];
-      convex = a.x() * b.y() - a.y() * b.x() > 0;
-    }
-    if (!convex)
-      throw std::invalid_argument("tessellate: " + std::string(Name()) +
-                                  " of a non-convex polygon has no tessellation yet");
+    std::string why;
+    if (!profile_.ConvexPolygonRing(&ring, &why))
+      throw std::invalid_argument("tessellate: " + std::string(Name()) + " of " + why +
+                                  " has no tessellation yet");
     double vmax = 0;
     for (const Vec2& v : ring) vmax = std::max(vmax, v.cwiseAbs().maxCoeff());
     deviation = scale_ == 1 ? 0 : Gamma(1) * scale_ * vmax;

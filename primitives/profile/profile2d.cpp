@@ -394,6 +394,41 @@ void Profile2D::Spans(const Vec2& o, const Vec2& d, uint32_t leaf, SpanList& out
   }
 }
 
+bool Profile2D::ConvexPolygonRing(std::vector<Vec2>* out, std::string* why) const {
+  if (data_->leaves.size() != 1) return *why = "a composite profile", false;
+  const Data::Leaf& l = data_->leaves[0];
+  if (l.kind != ProfileElement::kSegment) return *why = "an ellipse", false;
+  std::vector<Vec2> ring;
+  for (uint32_t i = 0; i < l.count; ++i) {
+    const ProfileElement& e = data_->elements[l.first + i];
+    if (e.b != data_->elements[l.first + (i + 1) % l.count].a)
+      return *why = "a polygon with several paths", false;
+    ring.push_back(e.a);
+  }
+  double turn = 0, area = 0;
+  std::vector<Vec2> strict;
+  for (size_t i = 0; i < ring.size(); ++i) {
+    const Vec2& p = ring[(i + ring.size() - 1) % ring.size()];
+    const Vec2& v = ring[i];
+    const Vec2& q = ring[(i + 1) % ring.size()];
+    const double cr = Cross(v - p, q - v);
+    turn += std::atan2(cr, (v - p).dot(q - v));
+    area += Cross(v, q);
+    if (cr != 0) strict.push_back(v);
+  }
+  if (area < 0) {
+    std::reverse(strict.begin(), strict.end());
+    turn = -turn;
+  }
+  bool convex = strict.size() >= 3 && std::abs(turn - 2 * kPi) < 1e-6;
+  for (size_t i = 0; convex && i < strict.size(); ++i)
+    convex = Cross(strict[(i + 1) % strict.size()] - strict[i],
+                   strict[(i + 2) % strict.size()] - strict[(i + 1) % strict.size()]) > 0;
+  if (!convex) return *why = "a non-convex polygon", false;
+  *out = std::move(strict);
+  return true;
+}
+
 bool Profile2D::LeafContains(uint32_t leaf, const Vec2& p) const {
   return LeafContainsImpl(*data_, leaf, p);
 }

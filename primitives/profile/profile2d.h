@@ -95,6 +95,9 @@ class Profile2D {
   // Leaf count and each leaf's element range [first, first + count).
   size_t LeafCount() const;
   void LeafElements(uint32_t leaf, uint32_t* first, uint32_t* count) const;
+  // When the region is one polygon leaf with one closed, convex path wound once: its vertices,
+  // counter-clockwise, collinear ones dropped (true). Otherwise false, with a reason in *why.
+  bool ConvexPolygonRing(std::vector<Vec2>* ring, std::string* why) const;
   // Point membership of one leaf alone (its even-odd fill, or its ellipse).
   bool LeafContains(uint32_t leaf, const Vec2& p) const;
   // Raw spans of one leaf along a line (face = element id, no flip bit).
