@@ -6,6 +6,9 @@
 
 #include "primitives/local_frame.h"
 #include "primitives/polynomial.h"
+#include "primitives/tessellate.h"
+
+#include <Eigen/SVD>
 
 namespace csgrt {
 
@@ -355,6 +358,133 @@ std::string RotateExtrude::ToString() const {
   s << "rotate_extrude{angle " << angle_ << (mirrored_ ? ", from -x" : "") << ", profile "
     << profile_.ToString() << "}";
   return s.str();
+}
+
+}  // namespace csgrt
+
+namespace csgrt {
+
+// Tessellation: a convex ring Q in the (r, z) half-plane revolved in n = 8 * 2^level steps
+// (n per full turn, at least one for a wedge), ring vertices on the axis shared.
+//
+// Between two steps the mesh's section at angle theta is Q with r scaled by
+// g = cos(pi / n) / cos(theta - mid) in [c, 1], c = cos(pi / n), which moves a point by at most
+// delta = r_max (1 - c). So:
+//   kOnSurface: Q = the profile (an ellipse: its inscribed 8 * 2^level-gon);
+//   kInner: Q shrunk so that its delta-neighbourhood stays in the profile (a polygon towards
+//           its vertex centroid by delta / inradius, an ellipse about its centre by
+//           delta / sigma_min(M), then inscribed): every section S_g(Q) is in the profile;
+//   kOuter: Q grown to hold the profile's delta'-neighbourhood, delta' = r_max (1 / c - 1)
+//           (an ellipse then circumscribed), so every S_g(Q) holds the profile.
+// Deviation: the ring's own distance from the profile boundary (the shrink or growth plus the
+// ellipse polygon's, as in linear_extrude) plus the step's r_max (1 - c).
+Tessellation RotateExtrude::Tessellate(int level, TessellationSide side, const Bounds3&) const {
+  const int n =
+      full_ ? 8 << level : std::max(1, int(std::ceil((8 << level) * std::abs(angle_) / 360)));
+  const double c = std::cos(kPi / (full_ ? n : n * 360 / std::abs(angle_)));
+  const Bounds2 pb = profile_.Bounds();
+  const double rmax = std::max(0.0, pb.hi.x());
+  double delta = 0;
+  if (side == TessellationSide::kInner) delta = rmax * (1 - c);
+  if (side == TessellationSide::kOuter) delta = rmax * (1 / c - 1);
+  std::vector<Vec2> ring;
+  double ringDeviation = 0;
+  std::string why;
+  if (profile_.LeafCount() == 1 && profile_.Element(0).kind == ProfileElement::kEllipse) {
+    const ProfileElement& e = profile_.Element(0);
+    const Eigen::JacobiSVD<Mat2> svd(e.m);
+    const double smax = svd.singularValues()(0), smin = svd.singularValues()(1);
+    const double k = delta / smin;
+    const double grow = side == TessellationSide::kInner ? 1 - k : 1 + k;
+    if (!(grow > 0))
+      throw std::invalid_argument("tessellate: " + ToString() + " is too thin for an inner" +
+                                  " tessellation at level " + std::to_string(level));
+    const int m = 8 << level;
+    const double rho = side == TessellationSide::kOuter ? grow / std::cos(kPi / m) : grow;
+    const bool flip = e.m.determinant() < 0;
+    for (int j = 0; j < m; ++j) {
+      const double a = 2 * kPi * (flip ? m - j : j) / m;
+      ring.push_back(e.c + e.m * Vec2(rho * std::cos(a), rho * std::sin(a)));
+    }
+    // The polygon's distance from the ellipse, in the unit frame, times the map's stretch.
+    double h = 0;
+    for (int j = 0; j < m; ++j) {
+      const Vec2 ua = e.inv * (ring[j] - e.c), ub = e.inv * (ring[(j + 1) % m] - e.c);
+      const Vec2 ab = ub - ua;
+      const double u = std::clamp(-ua.dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      h = std::max({h, std::abs(1 - ua.norm()), std::abs(1 - (ua + u * ab).norm())});
+    }
+    ringDeviation = smax * h;
+  } else if (profile_.ConvexPolygonRing(&ring, &why)) {
+    Vec2 cen = Vec2::Zero();
+    for (const Vec2& v : ring) cen += v;
+    cen /= double(ring.size());
+    double inradius = kInf, outradius = 0;
+    for (size_t i = 0; i < ring.size(); ++i) {
+      const Vec2 a = ring[i], b = ring[(i + 1) % ring.size()];
+      const Vec2 t = (b - a).normalized();
+      inradius = std::min(inradius, std::abs(t.x() * (cen - a).y() - t.y() * (cen - a).x()));
+      outradius = std::max(outradius, (a - cen).norm());
+    }
+    const double k = delta / inradius;
+    if (side == TessellationSide::kInner && !(k < 1))
+      throw std::invalid_argument("tessellate: " + ToString() + " is too thin for an inner" +
+                                  " tessellation at level " + std::to_string(level));
+    const double grow = side == TessellationSide::kInner ? 1 - k : 1 + k;
+    for (Vec2& v : ring) v = cen + grow * (v - cen);
+    ringDeviation = k * outradius;
+  } else {
+    throw std::invalid_argument("tessellate: " + std::string(Name()) + " of " +
+                                (why.empty() ? std::string("a composite profile") : why) +
+                                " has no tessellation yet");
+  }
+  for (const Vec2& v : ring)
+    if (v.x() < 0)
+      throw std::invalid_argument("tessellate: " + ToString() + ": the grown profile of an" +
+                                  " outer tessellation crosses the axis");
+  // Angles of the steps: a full turn from 0, a wedge from its start half-plane to its end.
+  const double startDeg = (mirrored_ ? 180.0 : 0.0) + std::min(angle_, 0.0);
+  const int steps = full_ ? n : n + 1;
+  std::vector<double> cs(steps), sn(steps);
+  for (int k = 0; k < steps; ++k)
+    SinCosDegrees(startDeg + std::abs(angle_) * k / n, &sn[k], &cs[k]);
+  Tessellation out;
+  PolyMesh& mesh = out.mesh;
+  const size_t m = ring.size();
+  std::vector<std::vector<uint32_t>> idx(m, std::vector<uint32_t>(steps));
+  double rmaxRing = 0;
+  for (size_t i = 0; i < m; ++i) {
+    const double r = ring[i].x(), z = ring[i].y();
+    rmaxRing = std::max(rmaxRing, r);
+    for (int k = 0; k < steps; ++k) {
+      if (r == 0 && k > 0) {
+        idx[i][k] = idx[i][0];  // on the axis: one vertex
+        continue;
+      }
+      idx[i][k] = uint32_t(mesh.vertices.size());
+      mesh.vertices.push_back(Vec3(r * cs[k], r * sn[k], z));
+    }
+  }
+  // Counter-clockwise ring, revolved counter-clockwise: (A, C, B) and (A, D, C) face outward,
+  // A = a_k, B = b_k, C = b_k+1, D = a_k+1; a side on the axis collapses to one triangle.
+  for (size_t i = 0; i < m; ++i) {
+    const size_t i1 = (i + 1) % m;
+    for (int k = 0; k < n; ++k) {
+      const int k1 = full_ ? (k + 1) % n : k + 1;
+      const uint32_t A = idx[i][k], B = idx[i1][k], C = idx[i1][k1], D = idx[i][k1];
+      if (B != C) mesh.triangles.push_back({A, C, B});
+      if (A != D) mesh.triangles.push_back({A, D, C});
+    }
+  }
+  if (!full_) {
+    // The start cap faces n0 (a counter-clockwise ring in (r, z) there), the end cap n1.
+    for (uint32_t i = 1; i + 1 < m; ++i) {
+      mesh.triangles.push_back({idx[0][0], idx[i][0], idx[i + 1][0]});
+      mesh.triangles.push_back({idx[0][n], idx[i + 1][n], idx[i][n]});
+    }
+  }
+  out.deviation = ringDeviation + rmaxRing * (1 - c);
+  return out;
 }
 
 }  // namespace csgrt

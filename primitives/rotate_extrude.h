@@ -45,6 +45,12 @@ class RotateExtrude final : public Primitive {
 
   struct Trace;  // the ray's (r, z) curve, for the leaf crossings
 
+ protected:
+  // A closed mesh for the CGAL reference, for a profile that is one convex polygon or one
+  // ellipse (rotate_extrude.cpp bounds the deviation); other profiles are refused
+  // (std::invalid_argument), as is an outer mesh whose grown profile would cross the axis.
+  Tessellation Tessellate(int level, TessellationSide side, const Bounds3& clip) const override;
+
  private:
   bool InWedge(const Vec3& p) const;
 

@@ -278,7 +278,71 @@ TEST(LinearExtrude, TessellatesConvexPolygonsAndEllipses) {
   EXPECT_THROW(Tessellate(LinearExtrude(Square(0, 1), 1, false, Vec2(1, 1), 30), 0,
                           TessellationSide::kOnSurface, clip),
                std::invalid_argument);
-  EXPECT_THROW(Tessellate(RotateExtrude(Square(1, 2)), 0, TessellationSide::kOnSurface, clip),
+}
+
+TEST(RotateExtrude, TessellatesConvexPolygonsAndEllipses) {
+  const Bounds3 clip(Vec3(-10, -10, -10), Vec3(10, 10, 10));
+  struct Case {
+    RotateExtrude solid;
+    double volume;
+  };
+  const double R = 2, r = 0.5;
+  const std::vector<Case> cases = {
+      {RotateExtrude(Profile2D::Rectangle(Vec2(1, 0), Vec2(2, 3))), kPi * 3 * 3},
+      {RotateExtrude(Profile2D::Rectangle(Vec2(1, 0), Vec2(2, 3)), 90), kPi * 3 * 3 / 4},
+      {RotateExtrude(Profile2D::Rectangle(Vec2(-2, 0), Vec2(-1, 3)), -270), kPi * 3 * 3 * 0.75},
+      {RotateExtrude(Profile2D::Circle(Vec2(R, 0), r)), 2 * kPi * kPi * R * r * r},
+      {RotateExtrude(Profile2D::Circle(Vec2(R, 0), r), 200), 2 * kPi * kPi * R * r * r * 200 / 360},
+      {RotateExtrude(Profile2D::Polygon({{{0, 0}, {1, 0}, {0, 2}}})), kPi * 2 / 3},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.solid.ToString());
+    // The angular part of membership is exact by construction (vertices on the wedge planes are
+    // boundary points, which rounding may put either side); check the revolved profile.
+    const RotateExtrude full(c.solid.profile());
+    double gap[2] = {0, 0};
+    for (int level : {0, 2}) {
+      const Tessellation on = Tessellate(c.solid, level, TessellationSide::kOnSurface, clip);
+      EXPECT_TRUE(Closed(on.mesh));
+      EXPECT_GT(on.deviation, 0);
+      const Tessellation in = Tessellate(c.solid, level, TessellationSide::kInner, clip);
+      EXPECT_TRUE(Closed(in.mesh));
+      EXPECT_LT(Volume(in.mesh), c.volume);
+      for (const Vec3& v : in.mesh.vertices) EXPECT_TRUE(full.Contains(v)) << ToString(v);
+      // The cone's outer profile would cross the axis: refused rather than wrong.
+      if (c.solid.profile().Bounds().lo.x() == 0) {
+        EXPECT_THROW(Tessellate(c.solid, level, TessellationSide::kOuter, clip),
+                     std::invalid_argument);
+        continue;
+      }
+      const Tessellation out = Tessellate(c.solid, level, TessellationSide::kOuter, clip);
+      EXPECT_TRUE(Closed(out.mesh));
+      EXPECT_GT(Volume(out.mesh), c.volume);
+      gap[level / 2] = Volume(out.mesh) - Volume(in.mesh);
+    }
+    // Two levels finer, the bracket is at least 8 times tighter (it is O(edge^2): 16).
+    if (gap[0] > 0) {
+      EXPECT_LT(gap[1], gap[0] / 8);
+    }
+  }
+  // The deviation bounds the distance to the true surface: for the torus it is computable at
+  // every vertex and triangle centroid.
+  for (TessellationSide side :
+       {TessellationSide::kOnSurface, TessellationSide::kInner, TessellationSide::kOuter}) {
+    const Tessellation t = Tessellate(cases[3].solid, 1, side, clip);
+    auto dist = [&](const Vec3& p) {
+      return std::abs(std::hypot(p.head<2>().norm() - R, p.z()) - r);
+    };
+    double worst = 0;
+    for (const auto& tri : t.mesh.triangles) {
+      const Vec3 a = t.mesh.vertices[tri[0]], b = t.mesh.vertices[tri[1]],
+                 c = t.mesh.vertices[tri[2]];
+      worst = std::max({worst, dist(a), dist((a + b + c) / 3), dist((a + b) / 2)});
+    }
+    EXPECT_LE(worst, t.deviation);
+    EXPECT_GT(worst, t.deviation / 4);  // and is not wildly loose
+  }
+  EXPECT_THROW(Tessellate(RotateExtrude(Mixed(0.5)), 0, TessellationSide::kOnSurface, clip),
                std::invalid_argument);
 }
 
