@@ -22,13 +22,13 @@ namespace csgrt {
 // found by root isolation with a proven bound on each element's implicit function F(t) along
 // the ray (a polygon edge's line, an ellipse's quadric, times sigma): on an interval of
 // half-width h around m, |F''| <= M2 (bounded from the ray and the element), so
-// |F'(m)| > M2 h proves F monotone there (one sign change = one root, found by bisection) and
-// |F(m)| > |F'(m)| h + M2 h^2 / 2 (plus F's rounding bound) proves no root. Other intervals are
-// halved down to 2^-40 of the window; one still undecided there holds at most a tangency of
-// that width, taken as a root only if F changes sign across it. The gaps between the roots are
-// classified by point membership, so a root found twice (at a vertex) changes nothing.
-// A scale with unequal components (no twist) makes x / sigma_x and y / sigma_y rational in t:
-// a polygon edge's implicit function times sigma_x sigma_y is a quadratic in t (the wall is a
+// |F'(m)| > M2 h proves F monotone there (one sign change = one root, found by Newton steps kept in
+// the bracket) and |F(m)| > |F'(m)| h + M2 h^2 / 2 (plus F's rounding bound) proves no root. Other
+// intervals are halved down to 2^-40 of the window; one still undecided there holds at most a
+// tangency of that width, taken as a root only if F changes sign across it. The gaps between the
+// roots are classified by point membership, so a root found twice (at a vertex) changes nothing. A
+// scale with unequal components (no twist) makes x / sigma_x and y / sigma_y rational in t: a
+// polygon edge's implicit function times sigma_x sigma_y is a quadratic in t (the wall is a
 // hyperbolic paraboloid), an ellipse's a quartic; their roots are isolated in the window
 // (primitives/polynomial.h) and the gaps classified by membership as for twist.
 // `slices` does not apply: the walls are the exact helicoids, not OpenSCAD's slices.
