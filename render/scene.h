@@ -5,14 +5,26 @@
 #include <vector>
 
 #include "csg/base/math.h"
+#include "csg/base/source_loc.h"
 #include "csg/node.h"
 
 namespace csgrt {
 
+// Something a reader accepted but that does not (yet) change the image: said once per file and
+// field, at its first use, so a scene that uses it keeps rendering and its author knows.
+struct Warning {
+  SourceLoc where;
+  std::string message;
+  // "FILE:LINE:COL: warning: message"
+  std::string ToString() const { return where.ToString() + ": warning: " + message; }
+};
+
 struct Material {
   std::string name;
   Vec3 diffuse = Vec3(0.8, 0.8, 0.8);
-  Vec3 specular = Vec3::Zero();  // Phong, optional (MIT 6.837 PhongMaterial)
+  // Phong terms as read (JSON materials, MIT 6.837 PhongMaterial). The shader does not use them
+  // yet, and the readers warn where a scene sets them.
+  Vec3 specular = Vec3::Zero();
   double shininess = 0;
 };
 
@@ -58,6 +70,8 @@ struct Scene {
   // The reader that made the scene ("json", "openscad", "mit6837"); commands use it to apply
   // that format's command-line conventions (e.g. OpenSCAD's --camera).
   std::string format;
+  // What the reader accepted but the renderer will not show (Warning); LoadScene prints them.
+  std::vector<Warning> warnings;
 };
 
 }  // namespace csgrt

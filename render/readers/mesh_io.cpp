@@ -16,61 +16,19 @@
 #include <unordered_map>
 #include <vector>
 
+#include "render/readers/lexer.h"
+#include "render/readers/numbers.h"
+#include "render/readers/triangulate.h"
+
 namespace csgrt {
 
 namespace {
 
-struct Token {
-  std::string_view text;
-  int column;  // 1-based
-};
+// OBJ and OFF: line by line, '#' comments. STL: words across lines.
+constexpr LexerOptions kObjOffLexer{.lineComment = '#'};
+constexpr LexerOptions kStlLexer{};
 
-// Splits text into lines (\n or \r\n) and lines into whitespace-separated tokens, dropping
-// everything after `comment` (0: none).
-class LineReader {
- public:
-  LineReader(std::string_view data, char comment) : data_(data), comment_(comment) {}
-
-  // False at end of input. Line numbers are 1-based.
-  bool Next(std::vector<Token>& tokens) {
-    tokens.clear();
-    if (pos_ >= data_.size()) return false;
-    size_t end = data_.find('\n', pos_);
-    if (end == std::string_view::npos) end = data_.size();
-    std::string_view line = data_.substr(pos_, end - pos_);
-    pos_ = end + 1;
-    ++line_;
-    if (comment_) {
-      const size_t c = line.find(comment_);
-      if (c != std::string_view::npos) line = line.substr(0, c);
-    }
-    size_t i = 0;
-    while (i < line.size()) {
-      while (i < line.size() && IsSpace(line[i])) ++i;
-      if (i >= line.size()) break;
-      const size_t start = i;
-      while (i < line.size() && !IsSpace(line[i])) ++i;
-      tokens.push_back(Token{line.substr(start, i - start), int(start) + 1});
-    }
-    return true;
-  }
-  int line() const { return line_; }
-
- private:
-  static bool IsSpace(char c) {
-    return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
-  }
-  std::string_view data_;
-  char comment_;
-  size_t pos_ = 0;
-  int line_ = 0;
-};
-
-std::string Quote(std::string_view s) {
-  if (s.size() > 40) return "'" + std::string(s.substr(0, 40)) + "...'";
-  return "'" + std::string(s) + "'";
-}
-
+// The shared part of the mesh parsers: the limits, vertices and polygons.
 class Parser {
  public:
   Parser(std::string name, const MeshLimits& limits) : name_(std::move(name)), limits_(limits) {}
@@ -79,42 +37,18 @@ class Parser {
     throw InputError(name_, line, column, message);
   }
 
-  double Number(const Token& t, int line, const char* what) const {
-    std::string_view s = t.text;
-    if (!s.empty() && s[0] == '+') s.remove_prefix(1);
-    double v = 0;
-    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (r.ec != std::errc() || r.ptr != s.data() + s.size())
-      Fail(line, t.column, std::string("expected ") + what + " (a number), found " + Quote(t.text));
-    if (!std::isfinite(v))
-      Fail(line, t.column,
-           std::string("expected ") + what + " to be finite, found " + Quote(t.text));
-    return v;
-  }
-
-  // A non-negative integer (counts, OFF indices).
-  uint64_t Count(const Token& t, int line, const char* what) const {
-    uint64_t v = 0;
-    const auto r = std::from_chars(t.text.data(), t.text.data() + t.text.size(), v);
-    if (r.ec != std::errc() || r.ptr != t.text.data() + t.text.size())
-      Fail(line, t.column,
-           std::string("expected ") + what + " (a non-negative integer), found " + Quote(t.text));
-    return v;
-  }
-
-  void AddVertex(PolyMesh& m, const Vec3& v, int line, int column) const {
-    if (m.vertices.size() >= limits_.maxVertices)
-      Fail(line, column,
-           "too many vertices (the limit is " + std::to_string(limits_.maxVertices) + ")");
+  void AddVertex(PolyMesh& m, const Vec3& v, const SourceLoc& where) const {
+    CheckLimit(m.vertices.size() + 1, limits_.maxVertices, "maxMeshVertices", where,
+               "too many vertices");
     m.vertices.push_back(v);
   }
-  // Fan triangulation of a polygon given by vertex indices.
-  void AddPolygon(PolyMesh& m, const std::vector<uint32_t>& poly, int line, int column) const {
-    if (m.triangles.size() + (poly.size() - 2) > limits_.maxTriangles)
-      Fail(line, column,
-           "too many triangles (the limit is " + std::to_string(limits_.maxTriangles) + ")");
-    for (size_t k = 1; k + 1 < poly.size(); ++k)
-      m.triangles.push_back({poly[0], poly[k], poly[k + 1]});
+  void CheckTriangles(uint64_t n, const SourceLoc& where) const {
+    CheckLimit(n, limits_.maxTriangles, "maxMeshTriangles", where, "too many triangles");
+  }
+  // A polygon given by vertex indices, ear-clipped (right for concave faces).
+  void AddPolygon(PolyMesh& m, const std::vector<uint32_t>& poly, const SourceLoc& where) {
+    CheckTriangles(m.triangles.size() + TriangleCount(poly.size()), where);
+    triangulator_.Triangulate(m.vertices, poly, m.triangles);
   }
 
   const std::string& name() const { return name_; }
@@ -123,127 +57,117 @@ class Parser {
  private:
   std::string name_;
   MeshLimits limits_;
+  PolygonTriangulator triangulator_;
 };
 
-// ---- OBJ
-// -----------------------------------------------------------------------------------------
+// The line an "unexpected end of file" names: the one after the last.
+int EndLine(std::string_view data, const Lexer& in) {
+  return data.empty() || data.back() == '\n' ? in.line() : in.line() + 1;
+}
 
-PolyMesh ParseObj(std::string_view data, const Parser& p) {
+// ---- OBJ ----------------------------------------------------------------------------------------
+
+PolyMesh ParseObj(std::string_view data, Parser& p) {
   PolyMesh m;
-  LineReader in(data, '#');
+  Lexer in(data, p.name(), kObjOffLexer);
   std::vector<Token> tok;
   std::vector<uint32_t> poly;
-  while (in.Next(tok)) {
+  while (in.NextLine(tok)) {
     if (tok.empty()) continue;
-    const int line = in.line();
     const std::string_view kw = tok[0].text;
     if (kw == "v") {
-      // x y z, then an optional w or vertex colour, which are ignored.
+      // x y z, then an optional w or vertex colour, which cannot change a solid's surface.
       if (tok.size() < 4)
-        p.Fail(line, tok.back().column + int(tok.back().text.size()),
-               "expected three coordinates after 'v'");
+        throw InputError(in.After(tok.back()), "expected three coordinates after 'v'");
       Vec3 v;
-      for (int k = 0; k < 3; ++k) v[k] = p.Number(tok[1 + k], line, "a vertex coordinate");
-      p.AddVertex(m, v, line, tok[0].column);
+      for (int k = 0; k < 3; ++k) v[k] = in.Number(tok[1 + k], "a vertex coordinate");
+      p.AddVertex(m, v, in.Loc(tok[0]));
     } else if (kw == "f") {
       if (tok.size() < 4)
-        p.Fail(line, tok.back().column + int(tok.back().text.size()),
-               "expected at least three vertices after 'f'");
+        throw InputError(in.After(tok.back()), "expected at least three vertices after 'f'");
       poly.clear();
       for (size_t k = 1; k < tok.size(); ++k) {
         const Token& t = tok[k];
-        // v, v/vt, v//vn or v/vt/vn: only the first number matters.
-        std::string_view s = t.text.substr(0, t.text.find('/'));
+        // v, v/vt, v//vn or v/vt/vn: texture and normal indices cannot change a ray-traced solid.
+        const std::string_view s = t.text.substr(0, t.text.find('/'));
         long long idx = 0;
         const auto r = std::from_chars(s.data(), s.data() + s.size(), idx);
         if (r.ec != std::errc() || r.ptr != s.data() + s.size() || idx == 0)
-          p.Fail(line, t.column,
-                 "expected a vertex index (a non-zero integer, optionally followed by /vt/vn), "
-                 "found " +
-                     Quote(t.text));
+          in.Fail(t,
+                  "expected a vertex index (a non-zero integer, optionally followed by /vt/vn), "
+                  "found " +
+                      Quote(t.text));
         const long long n = (long long)m.vertices.size();
         const long long resolved = idx > 0 ? idx - 1 : n + idx;  // negative: relative to the end
         if (resolved < 0 || resolved >= n)
-          p.Fail(line, t.column,
-                 "vertex index " + std::to_string(idx) + " is out of range (" + std::to_string(n) +
-                     " vertices defined so far)");
+          in.Fail(t, "vertex index " + std::to_string(idx) + " is out of range (" +
+                         std::to_string(n) + " vertices defined so far)");
         poly.push_back(uint32_t(resolved));
       }
-      p.AddPolygon(m, poly, line, tok[0].column);
+      p.AddPolygon(m, poly, in.Loc(tok[0]));
     }
-    // vt, vn, g, o, s, usemtl, mtllib, l, p, ...: not geometry of a solid; ignored.
+    // vt, vn, g, o, s, usemtl, mtllib, l, p, ...: not the surface of a solid (mit6837.md and
+    // the README say so).
   }
   return m;
 }
 
-// ---- OFF
-// -----------------------------------------------------------------------------------------
+// ---- OFF ----------------------------------------------------------------------------------------
 
-PolyMesh ParseOff(std::string_view data, const Parser& p) {
+PolyMesh ParseOff(std::string_view data, Parser& p) {
   PolyMesh m;
-  LineReader in(data, '#');
+  Lexer in(data, p.name(), kObjOffLexer);
   std::vector<Token> tok;
-  auto nextNonEmpty = [&](const char* expected) {
-    while (in.Next(tok))
+  auto nextNonEmpty = [&](const std::string& expected) {
+    while (in.NextLine(tok))
       if (!tok.empty()) return;
-    p.Fail(in.line() + 1, 1, std::string("unexpected end of file: expected ") + expected);
+    p.Fail(EndLine(data, in), 1, "unexpected end of file: expected " + expected);
   };
   nextNonEmpty("the OFF header");
-  // [ST][C][N][4][n]OFF: the letters only add per-vertex data after x y z, which is ignored.
+  // [ST][C][N][4][n]OFF: the letters only add per-vertex data after x y z (colours, normals,
+  // texture coordinates), which cannot change a ray-traced solid.
   const std::string_view h = tok[0].text;
   if (h.size() >= 3 && h.substr(h.size() - 3) == "OFF") {
     if (h.find_first_not_of("STCN") != h.size() - 3)
-      p.Fail(in.line(), tok[0].column, "unsupported OFF variant " + Quote(h));
+      in.Fail(tok[0], "unsupported OFF variant " + Quote(h));
     if (tok.size() == 1)
       nextNonEmpty("the vertex, face and edge counts");
     else
       tok.erase(tok.begin());
   }
-  const int countLine = in.line();
-  if (tok.size() < 2)
-    p.Fail(countLine, tok[0].column, "expected the vertex and face counts (and an edge count)");
-  const uint64_t nv = p.Count(tok[0], countLine, "the vertex count");
-  const uint64_t nf = p.Count(tok[1], countLine, "the face count");
-  if (nv > p.limits().maxVertices)
-    p.Fail(countLine, tok[0].column,
-           "too many vertices: " + std::to_string(nv) + " (the limit is " +
-               std::to_string(p.limits().maxVertices) + ")");
-  if (nf > p.limits().maxTriangles)
-    p.Fail(countLine, tok[1].column,
-           "too many faces: " + std::to_string(nf) + " (the limit is " +
-               std::to_string(p.limits().maxTriangles) + ")");
+  if (tok.size() < 2) in.Fail(tok[0], "expected the vertex and face counts (and an edge count)");
+  const uint64_t nv = in.Count(tok[0], "the vertex count");
+  const uint64_t nf = in.Count(tok[1], "the face count");
+  CheckLimit(nv, p.limits().maxVertices, "maxMeshVertices", in.Loc(tok[0]),
+             "too many vertices: " + std::to_string(nv));
+  p.CheckTriangles(nf, in.Loc(tok[1]));
   m.vertices.reserve(nv);
   for (uint64_t i = 0; i < nv; ++i) {
-    nextNonEmpty(("vertex " + std::to_string(i) + " of " + std::to_string(nv)).c_str());
-    const int line = in.line();
-    if (tok.size() < 3)
-      p.Fail(line, tok.back().column + int(tok.back().text.size()),
-             "expected three vertex coordinates");
+    nextNonEmpty("vertex " + std::to_string(i) + " of " + std::to_string(nv));
+    if (tok.size() < 3) throw InputError(in.After(tok.back()), "expected three vertex coordinates");
     Vec3 v;
-    for (int k = 0; k < 3; ++k) v[k] = p.Number(tok[k], line, "a vertex coordinate");
-    p.AddVertex(m, v, line, tok[0].column);
+    for (int k = 0; k < 3; ++k) v[k] = in.Number(tok[k], "a vertex coordinate");
+    p.AddVertex(m, v, in.Loc(tok[0]));
   }
   std::vector<uint32_t> poly;
   for (uint64_t i = 0; i < nf; ++i) {
-    nextNonEmpty(("face " + std::to_string(i) + " of " + std::to_string(nf)).c_str());
-    const int line = in.line();
-    const uint64_t n = p.Count(tok[0], line, "the face's vertex count");
-    if (n < 3) p.Fail(line, tok[0].column, "expected a face with at least 3 vertices");
+    nextNonEmpty("face " + std::to_string(i) + " of " + std::to_string(nf));
+    const uint64_t n = in.Count(tok[0], "the face's vertex count");
+    if (n < 3) in.Fail(tok[0], "expected a face with at least 3 vertices");
     if (tok.size() < n + 1)
-      p.Fail(line, tok.back().column + int(tok.back().text.size()),
-             "expected " + std::to_string(n) + " vertex indices, found " +
-                 std::to_string(tok.size() - 1));
+      throw InputError(in.After(tok.back()), "expected " + std::to_string(n) +
+                                                 " vertex indices, found " +
+                                                 std::to_string(tok.size() - 1));
     poly.clear();
     for (uint64_t k = 1; k <= n; ++k) {
-      const uint64_t idx = p.Count(tok[k], line, "a vertex index");
+      const uint64_t idx = in.Count(tok[k], "a vertex index");
       if (idx >= nv)
-        p.Fail(line, tok[k].column,
-               "vertex index " + std::to_string(idx) + " is out of range (" + std::to_string(nv) +
-                   " vertices)");
+        in.Fail(tok[k], "vertex index " + std::to_string(idx) + " is out of range (" +
+                            std::to_string(nv) + " vertices)");
       poly.push_back(uint32_t(idx));
     }
-    // Anything after the indices is a face colour: ignored.
-    p.AddPolygon(m, poly, line, tok[0].column);
+    // Anything after the indices is a face colour, which the scene's material overrides.
+    p.AddPolygon(m, poly, in.Loc(tok[0]));
   }
   return m;
 }
@@ -255,12 +179,12 @@ PolyMesh ParseOff(std::string_view data, const Parser& p) {
 class VertexMerger {
  public:
   VertexMerger(PolyMesh& m, const Parser& p) : m_(m), p_(p) {}
-  uint32_t Add(Vec3 v, int line, int column) {
+  uint32_t Add(Vec3 v, const SourceLoc& where) {
     v = v + Vec3::Zero();  // -0 + 0 = +0
     Key k;
     std::memcpy(k.bits, v.data(), sizeof(k.bits));
     auto [it, inserted] = map_.emplace(k, uint32_t(m_.vertices.size()));
-    if (inserted) p_.AddVertex(m_, v, line, column);
+    if (inserted) p_.AddVertex(m_, v, where);
     return it->second;
   }
 
@@ -286,66 +210,46 @@ class VertexMerger {
 PolyMesh ParseStlAscii(std::string_view data, const Parser& p) {
   PolyMesh m;
   VertexMerger merge(m, p);
-  LineReader in(data, 0);
-  std::vector<Token> tok;
-  // Token stream over lines, so a keyword may sit anywhere on its line.
-  size_t k = 0;
-  int line = 0;
-  auto next = [&](const char* expected) -> const Token& {
-    while (k >= tok.size()) {
-      if (!in.Next(tok))
-        p.Fail(in.line() + 1, 1, std::string("unexpected end of file: expected ") + expected);
-      k = 0;
-      line = in.line();
-    }
-    return tok[k++];
+  Lexer in(data, p.name(), kStlLexer);
+  auto next = [&](const char* expected) {
+    Token t = in.Next();
+    if (t.kind == TokenKind::kEnd)
+      p.Fail(EndLine(data, in), 1, std::string("unexpected end of file: expected ") + expected);
+    return t;
   };
   auto expect = [&](std::string_view word) {
-    const Token& t = next(("'" + std::string(word) + "'").c_str());
-    if (t.text != word)
-      p.Fail(line, t.column, "expected '" + std::string(word) + "', found " + Quote(t.text));
-  };
-  auto atEnd = [&]() {
-    while (k >= tok.size()) {
-      if (!in.Next(tok)) return true;
-      k = 0;
-      line = in.line();
-    }
-    return false;
+    const Token t = next(("'" + std::string(word) + "'").c_str());
+    if (t.text != word) in.Fail(t, "expected '" + std::string(word) + "', found " + Quote(t.text));
+    return t;
   };
   expect("solid");
-  // The solid's name: the rest of the line.
-  k = tok.size();
+  in.SkipLine();  // the solid's name: a label, not geometry
   for (;;) {
-    const Token& t = next("'facet' or 'endsolid'");
+    const Token t = next("'facet' or 'endsolid'");
     if (t.text == "endsolid") {
-      k = tok.size();  // the name
-      if (atEnd()) break;
+      in.SkipLine();  // the name
+      if (in.AtEnd()) break;
       expect("solid");  // another solid in the same file
-      k = tok.size();
+      in.SkipLine();
       continue;
     }
-    if (t.text != "facet")
-      p.Fail(line, t.column, "expected 'facet' or 'endsolid', found " + Quote(t.text));
+    if (t.text != "facet") in.Fail(t, "expected 'facet' or 'endsolid', found " + Quote(t.text));
+    // The normal is checked but not used: the vertices' order gives the orientation.
     expect("normal");
-    for (int i = 0; i < 3; ++i) p.Number(next("a normal component"), line, "a normal component");
+    for (int i = 0; i < 3; ++i) in.Number(next("a normal component"), "a normal component");
     expect("outer");
     expect("loop");
     std::array<uint32_t, 3> tri;
     for (int v = 0; v < 3; ++v) {
-      expect("vertex");
-      const int vline = line;
-      const int vcol = tok[k - 1].column;
+      const Token vt = expect("vertex");
       Vec3 x;
       for (int i = 0; i < 3; ++i)
-        x[i] = p.Number(next("a vertex coordinate"), line, "a vertex coordinate");
-      tri[v] = merge.Add(x, vline, vcol);
+        x[i] = in.Number(next("a vertex coordinate"), "a vertex coordinate");
+      tri[v] = merge.Add(x, in.Loc(vt));
     }
     expect("endloop");
-    expect("endfacet");
-    if (m.triangles.size() >= p.limits().maxTriangles)
-      p.Fail(line, 1,
-             "too many triangles (the limit is " + std::to_string(p.limits().maxTriangles) + ")");
+    const Token end = expect("endfacet");
+    p.CheckTriangles(m.triangles.size() + 1, in.Loc(end));
     m.triangles.push_back(tri);
   }
   return m;
@@ -373,8 +277,8 @@ PolyMesh ParseStlBinary(std::string_view data, const Parser& p) {
   const auto* b = reinterpret_cast<const unsigned char*>(data.data());
   const uint64_t n = ReadU32(b + 80);
   if (n > p.limits().maxTriangles)
-    fail(80, "too many triangles: " + std::to_string(n) + " (the limit is " +
-                 std::to_string(p.limits().maxTriangles) + ")");
+    fail(80, LimitMessage("too many triangles: " + std::to_string(n), "maxMeshTriangles",
+                          p.limits().maxTriangles));
   const uint64_t need = 84 + 50 * n;
   if (data.size() < need)
     fail(data.size(), "truncated: " + std::to_string(n) + " triangles need " +
@@ -398,7 +302,7 @@ PolyMesh ParseStlBinary(std::string_view data, const Parser& p) {
           fail(off + 4 * c,
                "expected a finite vertex coordinate (triangle " + std::to_string(i) + ")");
       }
-      tri[v] = merge.Add(x, 0, 0);
+      tri[v] = merge.Add(x, SourceLoc{p.name()});
     }
     m.triangles.push_back(tri);
   }
@@ -417,11 +321,6 @@ bool LooksBinaryStl(std::string_view data) {
   return data.substr(i, 5) != "solid";
 }
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 }  // namespace
 
 MeshFormat MeshFormatFromPath(const std::string& path) {
@@ -436,7 +335,7 @@ MeshFormat MeshFormatFromPath(const std::string& path) {
 
 PolyMesh ParseMesh(std::string_view data, MeshFormat format, const std::string& name,
                    const MeshLimits& limits) {
-  const Parser p(name, limits);
+  Parser p(name, limits);
   PolyMesh m;
   switch (format) {
     case MeshFormat::kObj:
@@ -463,11 +362,8 @@ PolyMesh LoadMesh(const std::string& path, const MeshLimits& limits) {
   std::string data;
   char buf[1 << 16];
   while (f.read(buf, sizeof buf) || f.gcount() > 0) {
-    if (data.size() + static_cast<uint64_t>(f.gcount()) > limits.maxFileBytes)
-      throw InputError(path, 0, 0,
-                       "the file is larger than the limit of " +
-                           std::to_string(limits.maxFileBytes) +
-                           " bytes (MeshLimits::maxFileBytes)");
+    CheckLimit(data.size() + static_cast<uint64_t>(f.gcount()), limits.maxFileBytes, "maxFileBytes",
+               SourceLoc{path}, "the file is too large");
     data.append(buf, static_cast<size_t>(f.gcount()));
   }
   if (f.bad()) throw InputError(path, 0, 0, "cannot read the file");

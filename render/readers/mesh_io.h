@@ -16,21 +16,16 @@
 #include "csg/base/input_error.h"
 #include "primitives/mesh.h"
 #include "primitives/polymesh.h"
+#include "render/readers/limits.h"  // MeshLimits
 
 namespace csgrt {
-
-struct MeshLimits {
-  size_t maxVertices = 10'000'000;
-  size_t maxTriangles = 10'000'000;
-  uint64_t maxFileBytes = uint64_t{1} << 30;  // LoadMesh: the file itself (also /dev/zero)
-};
 
 enum class MeshFormat { kObj, kOff, kStl };
 
 // The format from the file name's extension (.obj, .off, .stl, any case); InputError otherwise.
 MeshFormat MeshFormatFromPath(const std::string& path);
 
-// Reads a mesh file, dispatching on the extension. OBJ: v and f lines (polygons fan-triangulated,
+// Reads a mesh file, dispatching on the extension. OBJ: v and f lines (polygons ear-clipped,
 // 1-based, negative = relative indices, v/vt/vn forms), other lines ignored. OFF: optional
 // [C|N|ST...]OFF header, # comments, polygon faces. STL: ASCII or binary (told apart by size),
 // identical vertices merged exactly so the result is indexed (and closed if the solid is).

@@ -12,7 +12,9 @@
 #include "primitives/mesh.h"
 #include "primitives/sphere.h"
 #include "primitives/triangle.h"
-#include "render/readers/mesh_io.h"
+#include "render/readers/lexer.h"
+#include "render/readers/numbers.h"
+#include "render/readers/scene_builder.h"
 
 namespace csgrt {
 
@@ -26,42 +28,13 @@ struct Token {
 // Whitespace-separated tokens, as the course's fscanf("%s") read them; '{' and '}' are also
 // split off a word they touch (the course needed spaces around them; accepting both is a
 // superset).
-std::vector<Token> Tokenize(const std::string& t) {
+constexpr LexerOptions kLexer{.punctuation = "{}"};
+
+std::vector<Token> Tokenize(const std::string& t, const std::string& path) {
+  Lexer lex(t, path, kLexer);
   std::vector<Token> out;
-  int line = 1, col = 1;
-  size_t i = 0;
-  auto advance = [&](size_t n) {
-    for (size_t k = 0; k < n; ++k, ++i) {
-      if (t[i] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
-  };
-  while (i < t.size()) {
-    const char c = t[i];
-    if (std::isspace(static_cast<unsigned char>(c))) {
-      advance(1);
-      continue;
-    }
-    Token tok;
-    tok.line = line;
-    tok.col = col;
-    if (c == '{' || c == '}') {
-      tok.text = std::string(1, c);
-      advance(1);
-    } else {
-      size_t j = i;
-      while (j < t.size() && !std::isspace(static_cast<unsigned char>(t[j])) && t[j] != '{' &&
-             t[j] != '}')
-        ++j;
-      tok.text = t.substr(i, j - i);
-      advance(j - i);
-    }
-    out.push_back(std::move(tok));
-  }
+  for (csgrt::Token tok = lex.Next(); tok.kind != TokenKind::kEnd; tok = lex.Next())
+    out.push_back(Token{std::string(tok.text), tok.line, tok.column});
   return out;
 }
 
@@ -89,8 +62,8 @@ Mat3 AxisRotation(int axis, double degrees) {
 
 class Parser {
  public:
-  Parser(const std::string& text, const std::string& path, const SceneLimits& limits, Scene& scene)
-      : toks_(Tokenize(text)), path_(path), limits_(limits), scene_(scene) {
+  Parser(const std::string& text, const std::string& path, SceneBuilder& builder)
+      : toks_(Tokenize(text, path)), path_(path), builder_(builder), scene_(builder.scene()) {
     if (!toks_.empty()) end_ = {"", toks_.back().line, toks_.back().col};
   }
 
@@ -150,32 +123,21 @@ class Parser {
   }
   double Number(const char* what) {
     const Token t = Next();
-    char* end = nullptr;
-    const double x = std::strtod(t.text.c_str(), &end);
-    if (t.text.empty() || end != t.text.c_str() + t.text.size() || !std::isfinite(x))
-      Fail(t, std::string("expected a number for ") + what + ", found '" + t.text + "'");
-    return x;
+    return ParseNumber(t.text, Origin(t), what);
   }
   int Integer(const char* what) {
     const Token t = Next();
-    char* end = nullptr;
-    const long x = std::strtol(t.text.c_str(), &end, 10);
-    if (t.text.empty() || end != t.text.c_str() + t.text.size() || x < 0 || x > (1L << 30))
-      Fail(t, std::string("expected a whole number for ") + what + ", found '" + t.text + "'");
-    return static_cast<int>(x);
+    return static_cast<int>(ParseInteger(t.text, Origin(t), what, 0, int64_t{1} << 30));
   }
   Vec3 Vector(const char* what) {
     const double x = Number(what), y = Number(what), z = Number(what);
     return Vec3(x, y, z);
   }
-  void CheckDepth(size_t depth, const Token& t) const {
-    if (depth > limits_.maxDepth)
-      Fail(t, "nesting deeper than the limit of " + std::to_string(limits_.maxDepth) +
-                  " (SceneLimits::maxDepth)");
-  }
-  void Count(const Token& t) {
-    if (++nodes_ > limits_.maxNodes)
-      Fail(t, "more than " + std::to_string(limits_.maxNodes) + " objects (SceneLimits::maxNodes)");
+  void CheckDepth(size_t depth, const Token& t) const { builder_.CheckDepth(depth, Origin(t)); }
+  void Count(const Token& t) { builder_.CountNode(Origin(t)); }
+  // A field csgrt reads but does not render yet (the format document lists them).
+  void NotRendered(const Token& k, const std::string& why) {
+    builder_.NotRendered(Origin(k), k.text, why);
   }
 
   // ---- Cameras, background, lights ----
@@ -225,7 +187,8 @@ class Parser {
       } else if (k.text == "ambientLight") {
         scene_.ambient = Vector("ambientLight");
       } else if (k.text == "cubeMap") {
-        Next();  // a folder of environment images: the plain colour is used
+        Next();  // a folder of environment images
+        NotRendered(k, "the background is its plain color");
       } else {
         Fail(k, "expected color, ambientLight or cubeMap in Background, found '" + k.text + "'");
       }
@@ -303,14 +266,19 @@ class Parser {
             m.diffuse = Vector("diffuseColor");
           } else if (k.text == "specularColor") {
             m.specular = Vector("specularColor");
+            NotRendered(k, kNoHighlights);
           } else if (k.text == "exponent" || k.text == "shininess") {
             m.shininess = Number(k.text.c_str());
+            NotRendered(k, kNoHighlights);
           } else if (k.text == "reflectiveColor" || k.text == "transparentColor") {
             Vector(k.text.c_str());
+            NotRendered(k, "csgrt casts no reflected or refracted rays");
           } else if (k.text == "indexOfRefraction") {
             Number("indexOfRefraction");
+            NotRendered(k, "csgrt casts no reflected or refracted rays");
           } else if (k.text == "bump" || k.text == "texture") {
             Next();  // an image file name
+            NotRendered(k, "csgrt maps no images onto surfaces");
           } else {
             Fail(k,
                  "expected diffuseColor, specularColor, exponent, shininess, "
@@ -343,7 +311,9 @@ class Parser {
           }
         }
         if (first < 0) Fail(t, t.text + " needs materialIndex");
-        // Procedural: rendered as its first material.
+        // Procedural: rendered as its first material; its pattern, transform and parameters
+        // are read and checked.
+        NotRendered(t, "rendered as its first material, without its pattern");
         const Material& base = scene_.materials[first];
         m.diffuse = base.diffuse;
         m.specular = base.specular;
@@ -354,7 +324,7 @@ class Parser {
              "(material " +
                  std::to_string(i + 1) + " of " + std::to_string(n) + "), found '" + t.text + "'");
       }
-      scene_.materials.push_back(m);
+      builder_.AddMaterial(m);
     }
     Expect("}", "after the materials (numMaterials says how many)");
   }
@@ -363,10 +333,11 @@ class Parser {
 
   SourceLoc Origin(const Token& t) const { return SourceLoc{path_, t.line, t.col}; }
 
-  NodePtr Leaf(std::shared_ptr<const Primitive> p, const Token& at) {
-    NodePtr n = MakePrimitive(std::move(p), currentMaterial_);
-    n->origin = Origin(at);
-    return n;
+  // A leaf built at `at` in the current material; its constructor's errors are located there.
+  template <class P, class... Args>
+  NodePtr Leaf(const Token& at, const Args&... args) {
+    return builder_.Primitive(
+        Origin(at), [&] { return std::make_shared<P>(args...); }, currentMaterial_);
   }
 
   NodePtr ParseGroup(size_t depth) {
@@ -400,9 +371,7 @@ class Parser {
            "Group says numObjects " + std::to_string(n) + " but has " + std::to_string(count));
     if (kids.empty()) return nullptr;
     if (kids.size() == 1) return std::move(kids.front());
-    NodePtr u = MakeUnion(std::move(kids));
-    u->origin = Origin(head);
-    return u;
+    return builder_.Operator(NodeKind::kUnion, std::move(kids), Origin(head));
   }
 
   // The recursion runs ParseGroup / ParseTransform -> ParseObject -> ...; the leaves and the
@@ -415,15 +384,11 @@ class Parser {
     Next();
     Count(t);
     if (t.text != "Transform") return ParseLeafObject(t);
-    try {
-      return ParseTransform(t, depth);
-    } catch (const std::invalid_argument& e) {
-      Fail(t, t.text + ": " + e.what());
-    }
+    return ParseTransform(t, depth);
   }
 
   [[gnu::noinline]] NodePtr ParseLeafObject(const Token& t) {
-    try {
+    {
       if (t.text == "Sphere") {
         Expect("{", "after Sphere");
         Expect("center", "in Sphere");
@@ -431,7 +396,7 @@ class Parser {
         Expect("radius", "in Sphere");
         const double r = Number("radius");
         Expect("}", "after the Sphere's radius");
-        return Leaf(std::make_shared<Sphere>(c, r), t);
+        return Leaf<Sphere>(t, c, r);
       }
       if (t.text == "Plane") {
         Expect("{", "after Plane");
@@ -440,7 +405,7 @@ class Parser {
         Expect("offset", "in Plane");
         const double d = Number("offset");
         Expect("}", "after the Plane's offset");
-        return Leaf(std::make_shared<HalfSpace>(n, d), t);
+        return Leaf<HalfSpace>(t, n, d);
       }
       if (t.text == "Triangle") {
         Expect("{", "after Triangle");
@@ -451,11 +416,9 @@ class Parser {
           v[i] = Vector(key.c_str());
         }
         Expect("}", "after the Triangle's vertices");
-        return Leaf(std::make_shared<Triangle>(v[0], v[1], v[2]), t);
+        return Leaf<Triangle>(t, v[0], v[1], v[2]);
       }
       if (t.text == "TriangleMesh") return ParseTriangleMesh(t);
-    } catch (const std::invalid_argument& e) {
-      Fail(t, t.text + ": " + e.what());
     }
     Fail(t,
          "expected an object (Group, Sphere, Plane, Triangle, TriangleMesh or Transform), "
@@ -469,33 +432,20 @@ class Parser {
     const Token file = Next();
     Expect("}", "after the obj_file name");
     // Relative to the scene file's folder (the course ran from there).
-    std::filesystem::path p(file.text);
-    if (p.is_relative()) p = std::filesystem::path(path_).parent_path() / p;
-    PolyMesh mesh;
+    PolyMesh mesh = builder_.ReadMesh(file.text, Origin(file));
     try {
-      MeshLimits meshLimits;
-      meshLimits.maxVertices = limits_.maxMeshVertices;
-      meshLimits.maxTriangles = limits_.maxMeshTriangles;
-      meshLimits.maxFileBytes = limits_.maxFileBytes;
-      mesh = LoadMesh(p.string(), meshLimits);
-    } catch (const InputError& e) {
-      Fail(file, std::string("cannot read the mesh: ") + e.what());
-    }
-    try {
-      return Leaf(std::make_shared<Mesh>(mesh), t);
-    } catch (const std::invalid_argument&) {
+      return Leaf<Mesh>(t, mesh);
+    } catch (const InputError&) {
       // Not closed (or not a solid): its triangles, as surfaces, are what the course drew.
     }
     std::vector<NodePtr> tris;
     for (const auto& tri : mesh.triangles) {
       const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
       if (!((b - a).cross(c - a).squaredNorm() > 0)) continue;  // zero area: invisible
-      tris.push_back(Leaf(std::make_shared<Triangle>(a, b, c), t));
+      tris.push_back(Leaf<Triangle>(t, a, b, c));
     }
     if (tris.empty()) return nullptr;
-    NodePtr u = MakeUnion(std::move(tris));
-    u->origin = Origin(t);
-    return u;
+    return builder_.Operator(NodeKind::kUnion, std::move(tris), Origin(t));
   }
 
   // The xforms of a Transform block up to its object (or, inside a procedural material, up to
@@ -564,37 +514,32 @@ class Parser {
     NodePtr child = ParseObject(depth + 1);
     Expect("}", "after the Transform's object (a Transform holds exactly one)");
     if (!child) return nullptr;
-    if (m.row(3) != Eigen::RowVector4d(0, 0, 0, 1))
-      Fail(t, "Transform: projective matrices are not supported");
-    return Transformed(std::move(child), Transform(m));
+    return builder_.Transformed(std::move(child), m, Origin(t));
   }
+
+  static constexpr const char* kNoHighlights =
+      "the shader draws ambient and Lambertian light only (no highlights)";
 
   std::vector<Token> toks_;
   Token end_;
   size_t pos_ = 0;
   const std::string& path_;
-  const SceneLimits& limits_;
+  SceneBuilder& builder_;
   Scene& scene_;
   int currentMaterial_ = kNoMaterial;
-  size_t nodes_ = 0;
 };
 
 }  // namespace
 
 bool LooksLikeMit6837(const std::string& text) {
-  size_t i = 0;
-  while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
-  size_t j = i;
-  while (j < text.size() && !std::isspace(static_cast<unsigned char>(text[j])) && text[j] != '{')
-    ++j;
-  return IsTopLevelKeyword(text.substr(i, j - i));
+  Lexer lex(text, "", kLexer);
+  return IsTopLevelKeyword(std::string(lex.Next().text));
 }
 
 Scene ReadMit6837Scene(const std::string& text, const std::string& path,
                        const SceneLimits& limits) {
-  Scene scene;
-  scene.path = path;
-  scene.format = "mit6837";
+  SceneBuilder builder(path, "mit6837", limits);
+  Scene& scene = builder.scene();
   // The course's defaults and display conventions.
   scene.background = Vec3::Constant(0.5);
   scene.ambient = Vec3::Zero();
@@ -602,9 +547,9 @@ Scene ReadMit6837Scene(const std::string& text, const std::string& path,
   scene.shadeBack = false;           // -shade_back turns it on
   scene.absNormals = true;
   scene.linearOutput = true;
-  Parser parser(text, path, limits, scene);
+  Parser parser(text, path, builder);
   parser.File();
-  return scene;
+  return builder.Finish();
 }
 
 }  // namespace csgrt

@@ -16,9 +16,13 @@
 #include "primitives/cone.h"
 #include "primitives/mesh.h"
 #include "primitives/sphere.h"
+#include "render/readers/lexer.h"
+#include "render/readers/numbers.h"
 #include "render/readers/openscad_camera.h"
 #include "render/readers/openscad_facets.h"
+#include "render/readers/scene_builder.h"
 #include "render/readers/scene_load.h"
+#include "render/readers/triangulate.h"
 
 namespace csgrt {
 
@@ -41,113 +45,43 @@ struct Token {
   int line = 1, col = 1;
 };
 
+// The readers' lexer (render/readers/lexer.h) set up for the OpenSCAD language's tokens.
 class Lexer {
  public:
-  Lexer(const std::string& text, const std::string& path) : t_(text), path_(path) {}
+  Lexer(const std::string& text, const std::string& path)
+      : lex_(text, path,
+             LexerOptions{.punctuation = "()[]{},;=%#!*-+", .cComments = true, .cTokens = true}) {}
 
   Token Next() {
-    SkipSpaceAndComments();
+    csgrt::Token t = lex_.Next();
     Token tok;
-    tok.line = line_;
-    tok.col = col_;
-    if (i_ >= t_.size()) return tok;
-    const char c = t_[i_];
-    if (std::isalpha(static_cast<unsigned char>(c)) || c == '_' || c == '$') {
-      size_t j = i_ + 1;
-      while (j < t_.size() && (std::isalnum(static_cast<unsigned char>(t_[j])) || t_[j] == '_'))
-        ++j;
-      tok.kind = Tok::kIdent;
-      tok.text = t_.substr(i_, j - i_);
-      Advance(j - i_);
-      return tok;
+    tok.line = t.line;
+    tok.col = t.column;
+    switch (t.kind) {
+      case TokenKind::kEnd:
+        return tok;
+      case TokenKind::kIdent:
+      case TokenKind::kWord:
+        tok.kind = Tok::kIdent;
+        break;
+      case TokenKind::kNumber:
+        tok.kind = Tok::kNumber;
+        tok.number = lex_.Number(t, "this value");
+        break;
+      case TokenKind::kString:
+        tok.kind = Tok::kString;
+        tok.text = std::move(t.str);
+        return tok;
+      case TokenKind::kPunct:
+        tok.kind = Tok::kPunct;
+        break;
     }
-    if (std::isdigit(static_cast<unsigned char>(c)) ||
-        (c == '.' && i_ + 1 < t_.size() && std::isdigit(static_cast<unsigned char>(t_[i_ + 1])))) {
-      // strtod on a bounded copy: digits, '.', and an exponent with its sign.
-      size_t j = i_;
-      while (j < t_.size() && (std::isdigit(static_cast<unsigned char>(t_[j])) || t_[j] == '.'))
-        ++j;
-      if (j < t_.size() && (t_[j] == 'e' || t_[j] == 'E')) {
-        size_t k = j + 1;
-        if (k < t_.size() && (t_[k] == '+' || t_[k] == '-')) ++k;
-        if (k < t_.size() && std::isdigit(static_cast<unsigned char>(t_[k]))) {
-          while (k < t_.size() && std::isdigit(static_cast<unsigned char>(t_[k]))) ++k;
-          j = k;
-        }
-      }
-      const std::string s = t_.substr(i_, j - i_);
-      char* end = nullptr;
-      errno = 0;
-      tok.number = std::strtod(s.c_str(), &end);
-      if (end != s.c_str() + s.size())
-        throw InputError(path_, tok.line, tok.col, "malformed number \"" + s + "\"");
-      tok.kind = Tok::kNumber;
-      tok.text = s;
-      Advance(j - i_);
-      return tok;
-    }
-    if (c == '"') {
-      std::string s;
-      size_t j = i_ + 1;
-      for (;;) {
-        if (j >= t_.size() || t_[j] == '\n')
-          throw InputError(path_, tok.line, tok.col, "unterminated string");
-        if (t_[j] == '"') break;
-        if (t_[j] == '\\' && j + 1 < t_.size()) {
-          const char e = t_[j + 1];
-          s += e == 'n' ? '\n' : e == 't' ? '\t' : e;
-          j += 2;
-        } else {
-          s += t_[j++];
-        }
-      }
-      tok.kind = Tok::kString;
-      tok.text = s;
-      Advance(j + 1 - i_);
-      return tok;
-    }
-    if (std::strchr("()[]{},;=%#!*-+", c)) {
-      tok.kind = Tok::kPunct;
-      tok.text = std::string(1, c);
-      Advance(1);
-      return tok;
-    }
-    throw InputError(path_, tok.line, tok.col, std::string("unexpected character '") + c + "'");
+    tok.text = std::string(t.text);
+    return tok;
   }
 
  private:
-  void Advance(size_t n) {
-    for (size_t k = 0; k < n; ++k, ++i_) {
-      if (t_[i_] == '\n') {
-        ++line_;
-        col_ = 1;
-      } else {
-        ++col_;
-      }
-    }
-  }
-  void SkipSpaceAndComments() {
-    while (i_ < t_.size()) {
-      const char c = t_[i_];
-      if (c == ' ' || c == '\t' || c == '\r' || c == '\n') {
-        Advance(1);
-      } else if (t_.compare(i_, 2, "//") == 0) {
-        while (i_ < t_.size() && t_[i_] != '\n') Advance(1);
-      } else if (t_.compare(i_, 2, "/*") == 0) {
-        const int line = line_, col = col_;
-        const size_t end = t_.find("*/", i_ + 2);
-        if (end == std::string::npos) throw InputError(path_, line, col, "unterminated comment");
-        Advance(end + 2 - i_);
-      } else {
-        return;
-      }
-    }
-  }
-
-  const std::string& t_;
-  const std::string& path_;
-  size_t i_ = 0;
-  int line_ = 1, col_ = 1;
+  csgrt::Lexer lex_;
 };
 
 // ---- Syntax tree -------------------------------------------------------------------------------
@@ -180,8 +114,8 @@ struct Statement {
 
 class Parser {
  public:
-  Parser(const std::string& text, const std::string& path, const SceneLimits& limits)
-      : lex_(text, path), path_(path), limits_(limits) {
+  Parser(const std::string& text, const std::string& path, SceneBuilder& builder)
+      : lex_(text, path), path_(path), builder_(builder) {
     tok_ = lex_.Next();
   }
 
@@ -223,10 +157,7 @@ class Parser {
     Advance();
   }
   void CheckDepth(size_t depth) const {
-    if (depth > limits_.maxDepth)
-      throw InputError(path_, tok_.line, tok_.col,
-                       "nesting deeper than the limit of " + std::to_string(limits_.maxDepth) +
-                           " (SceneLimits::maxDepth)");
+    builder_.CheckDepth(depth, SourceLoc{path_, tok_.line, tok_.col});
   }
 
   Statement ParseStatement(size_t depth) {
@@ -398,17 +329,20 @@ class Parser {
 
   Lexer lex_;
   const std::string& path_;
-  const SceneLimits& limits_;
+  SceneBuilder& builder_;
   Token tok_;
 };
 
 // ---- Arguments ---------------------------------------------------------------------------------
 
 // A node's arguments matched to its parameter list: positional ones in order, then named ones.
-// $-variables other than $fn/$fa/$fs (such as $fe) are accepted and ignored.
+// Other $-variables are the language's ($t, $vpr, ...): the dump has already applied them, so
+// they cannot change the model; $fe (an experimental discretiser) on a curved node would, and
+// is warned about.
 class Args {
  public:
-  Args(const Statement& s, std::vector<std::string> params, const std::string& path)
+  Args(const Statement& s, std::vector<std::string> params, const std::string& path,
+       SceneBuilder* warnings = nullptr)
       : s_(s), path_(path) {
     size_t positional = 0;
     for (const Argument& a : s.args) {
@@ -420,7 +354,12 @@ class Args {
                                " unnamed argument(s) (" + List(params) + ")");
         name = params[positional++];
       } else if (!Contains(params, name)) {
-        if (name[0] == '$') continue;
+        if (name[0] == '$') {
+          if (name == "$fe" && warnings && Contains(params, "$fn"))
+            warnings->NotRendered(SourceLoc{path, a.line, a.col}, "$fe",
+                                  "csgrt divides curves by $fn, $fa and $fs only");
+          continue;
+        }
         throw InputError(
             path, a.line, a.col,
             s.name + "() has no parameter '" + name + "' (expected " + List(params) + ")");
@@ -505,8 +444,8 @@ class Args {
 
 // A few of the SVG colour names OpenSCAD accepts in color("name"); dumps never contain names
 // (OpenSCAD writes color([r, g, b, a])), only hand-written files do.
-bool NamedColor(std::string name, Vec3* rgb) {
-  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+bool NamedColor(const std::string& written, Vec3* rgb) {
+  const std::string name = Lower(written);
   static const std::map<std::string, uint32_t> kNames = {
       {"black", 0x000000},     {"white", 0xffffff},     {"red", 0xff0000},
       {"lime", 0x00ff00},      {"green", 0x008000},     {"blue", 0x0000ff},
@@ -546,9 +485,11 @@ bool NamedColor(std::string name, Vec3* rgb) {
   return false;
 }
 
-std::string FormatNumber(double x) {
+// 6 significant digits, as OpenSCAD prints them (not the toolkit's shortest round trip: the
+// names must match the ones OpenSCAD writes).
+std::string OpenScadNumber(double x) {
   std::ostringstream s;
-  s << x;  // 6 significant digits, as OpenSCAD prints them
+  s << x;
   return s.str();
 }
 
@@ -581,64 +522,10 @@ struct Built {
   NodePtr node;
 };
 
-// Ear clipping of one planar polygon face (counter-clockwise seen from outside), in the plane of
-// its Newell normal; a face the clipper cannot finish (not simple, or not planar enough to
-// project) is fan-triangulated.
-void TriangulateFace(const std::vector<Vec3>& pts, const std::vector<uint32_t>& face,
-                     std::vector<std::array<uint32_t, 3>>& out) {
-  const size_t n = face.size();
-  if (n == 3) {
-    out.push_back({face[0], face[1], face[2]});
-    return;
-  }
-  Vec3 normal = Vec3::Zero();
-  for (size_t i = 0; i < n; ++i) normal += pts[face[i]].cross(pts[face[(i + 1) % n]]);
-  auto fan = [&] {
-    for (size_t i = 1; i + 1 < n; ++i) out.push_back({face[0], face[i], face[i + 1]});
-  };
-  if (!(normal.squaredNorm() > 0)) return fan();
-  // Project onto the plane's two axes with the largest normal component dropped.
-  int drop = 0;
-  normal.cwiseAbs().maxCoeff(&drop);
-  const int ax = (drop + 1) % 3, ay = (drop + 2) % 3;
-  const double orient = normal[drop] > 0 ? 1 : -1;
-  auto cross2 = [&](uint32_t a, uint32_t b, uint32_t c) {
-    const Vec3 &pa = pts[a], &pb = pts[b], &pc = pts[c];
-    return orient * ((pb[ax] - pa[ax]) * (pc[ay] - pa[ay]) - (pb[ay] - pa[ay]) * (pc[ax] - pa[ax]));
-  };
-  std::vector<uint32_t> poly(face);
-  std::vector<std::array<uint32_t, 3>> tris;
-  size_t guard = 0;
-  while (poly.size() > 3 && guard < 4 * n * n) {
-    bool clipped = false;
-    for (size_t i = 0; i < poly.size() && !clipped; ++i, ++guard) {
-      const uint32_t a = poly[(i + poly.size() - 1) % poly.size()], b = poly[i],
-                     c = poly[(i + 1) % poly.size()];
-      if (!(cross2(a, b, c) > 0)) continue;  // reflex or degenerate corner
-      bool empty = true;
-      for (uint32_t p : poly) {
-        if (p == a || p == b || p == c) continue;
-        if (cross2(a, b, p) >= 0 && cross2(b, c, p) >= 0 && cross2(c, a, p) >= 0) {
-          empty = false;
-          break;
-        }
-      }
-      if (!empty) continue;
-      tris.push_back({a, b, c});
-      poly.erase(poly.begin() + static_cast<std::ptrdiff_t>(i));
-      clipped = true;
-    }
-    if (!clipped) return fan();
-  }
-  if (poly.size() != 3) return fan();
-  tris.push_back({poly[0], poly[1], poly[2]});
-  out.insert(out.end(), tris.begin(), tris.end());
-}
-
 class Builder {
  public:
-  Builder(const std::string& path, OpenScadFacets facets, const SceneLimits& limits, Scene& scene)
-      : path_(path), facets_(facets), limits_(limits), scene_(scene) {}
+  Builder(const std::string& path, OpenScadFacets facets, SceneBuilder& builder)
+      : path_(path), facets_(facets), builder_(builder) {}
 
   NodePtr BuildRoot(const std::vector<Statement>& top) {
     // The root modifier: the first '!' subtree (outside disabled ones), without its ancestors,
@@ -675,24 +562,19 @@ class Builder {
     throw InputError(path_, s.line, s.col, what);
   }
 
-  void Count(const Statement& s) {
-    if (++nodes_ > limits_.maxNodes)
-      Fail(s, "more than " + std::to_string(limits_.maxNodes) + " nodes (SceneLimits::maxNodes)");
-  }
+  void Count(const Statement& s) { builder_.CountNode(Origin(s.line, s.col)); }
 
-  NodePtr Leaf(std::shared_ptr<const Primitive> p, const Statement& s) {
-    NodePtr n = MakePrimitive(std::move(p));
-    n->origin = Origin(s.line, s.col);
-    return n;
+  // A leaf built at the statement; its constructor's errors are located there.
+  template <class P, class... A>
+  NodePtr Leaf(const Statement& s, const A&... args) {
+    return builder_.Primitive(Origin(s.line, s.col), [&] { return std::make_shared<P>(args...); });
   }
 
   // An operator over the non-empty children; one child is returned as is.
   NodePtr Combine(NodeKind kind, std::vector<NodePtr> kids, int line, int col) {
     if (kids.empty()) return nullptr;
     if (kids.size() == 1) return std::move(kids.front());
-    NodePtr n = MakeOperator(kind, std::move(kids));
-    n->origin = Origin(line, col);
-    return n;
+    return builder_.Operator(kind, std::move(kids), Origin(line, col));
   }
 
   std::vector<Built> BuildChildren(const Statement& s) {
@@ -713,19 +595,23 @@ class Builder {
 
   NodePtr WithTransform(NodePtr n, const Mat4& m, const Statement& s) {
     if (!n) return nullptr;
-    if (!m.allFinite()) Fail(s, s.name + "(): the matrix is not finite");
-    if (m(3, 0) != 0 || m(3, 1) != 0 || m(3, 2) != 0 || m(3, 3) != 1)
-      Fail(s, s.name +
-                  "(): projective matrices (last row other than [0, 0, 0, 1]) are not "
-                  "supported");
     // A singular map flattens its children to zero volume: nothing of the solid remains.
-    if (m.topLeftCorner<3, 3>().determinant() == 0) return nullptr;
-    return Transformed(std::move(n), Transform(m));
+    if (m.allFinite() && m.row(3) == Eigen::RowVector4d(0, 0, 0, 1) &&
+        m.topLeftCorner<3, 3>().determinant() == 0)
+      return nullptr;
+    return builder_.Transformed(std::move(n), m, Origin(s.line, s.col));
   }
 
   Built Build(const Statement& s) {
     Built result;
+    // '%' (background) is drawn only by OpenSCAD's preview, transparent; '*' disables.
+    if (s.modifiers & kBackground)
+      builder_.NotRendered(Origin(s.line, s.col), "'%' (background)",
+                           "the subtree is not part of the model, so it is not drawn");
     if (s.modifiers & (kDisable | kBackground)) return result;  // not part of the model
+    if (s.modifiers & kHighlight)
+      builder_.NotRendered(Origin(s.line, s.col), "'#' (highlight)",
+                           "the subtree is drawn in its own colour, not highlighted");
     Count(s);
     result.present = true;
     const std::string& name = s.name;
@@ -862,22 +748,19 @@ class Builder {
     alpha = a.Number("alpha", alpha);
     // Named by its rgba, as OpenSCAD writes it; the alpha is kept in the name only (the
     // renderer draws opaque surfaces).
-    const std::string matName = "rgba(" + FormatNumber(rgb.x()) + ", " + FormatNumber(rgb.y()) +
-                                ", " + FormatNumber(rgb.z()) + ", " + FormatNumber(alpha) + ")";
+    if (alpha != 1)
+      builder_.NotRendered(Origin(c->line, c->col), "colour alpha", "surfaces are drawn opaque");
+    const std::string matName = "rgba(" + OpenScadNumber(rgb.x()) + ", " + OpenScadNumber(rgb.y()) +
+                                ", " + OpenScadNumber(rgb.z()) + ", " + OpenScadNumber(alpha) + ")";
     if (body->material == kNoMaterial) body->material = MaterialIndex(matName, rgb);
     return body;
   }
 
   int MaterialIndex(const std::string& name, const Vec3& rgb) {
-    auto it = materialByName_.find(name);
-    if (it != materialByName_.end()) return it->second;
     Material m;
     m.name = name;
     m.diffuse = rgb.cwiseMax(0.0).cwiseMin(1.0);
-    scene_.materials.push_back(m);
-    const int index = static_cast<int>(scene_.materials.size() - 1);
-    materialByName_[name] = index;
-    return index;
+    return builder_.InternMaterial(m);
   }
 
   NodePtr BuildCube(const Statement& s) {
@@ -895,11 +778,12 @@ class Builder {
     // OpenSCAD makes nothing of a zero, negative or infinite size.
     if (!size.allFinite() || !(size.minCoeff() > 0)) return nullptr;
     const Vec3 lo = center ? Vec3(-size / 2) : Vec3::Zero();
-    return Leaf(std::make_shared<Box>(lo, lo + size), s);
+    const Vec3 hi = lo + size;
+    return Leaf<Box>(s, lo, hi);
   }
 
   NodePtr BuildSphere(const Statement& s) {
-    Args a(s, {"r", "d", "$fn", "$fa", "$fs"}, path_);
+    Args a(s, {"r", "d", "$fn", "$fa", "$fs"}, path_, &builder_);
     double r = a.Number("r", 1);
     if (a.Has("d")) r = a.Number("d", 2) / 2;
     if (!(r > 0) || std::isinf(r)) return nullptr;
@@ -908,11 +792,12 @@ class Builder {
       CheckFacetCount(s, n * ((n + 1) / 2));
       return MeshLeaf(OpenScadSphereMesh(r, a.Resolution()), s);
     }
-    return Leaf(std::make_shared<Sphere>(Vec3::Zero(), r), s);
+    return Leaf<Sphere>(s, Vec3::Zero(), r);
   }
 
   NodePtr BuildCylinder(const Statement& s) {
-    Args a(s, {"h", "r1", "r2", "center", "r", "d", "d1", "d2", "$fn", "$fa", "$fs"}, path_);
+    Args a(s, {"h", "r1", "r2", "center", "r", "d", "d1", "d2", "$fn", "$fa", "$fs"}, path_,
+           &builder_);
     const double h = a.Number("h", 1);
     double r1 = 1, r2 = 1;
     if (a.Has("r")) r1 = r2 = a.Number("r", 1);
@@ -931,24 +816,20 @@ class Builder {
       return MeshLeaf(OpenScadCylinderMesh(h, r1, r2, center, a.Resolution()), s);
     }
     const double z1 = center ? -h / 2 : 0, z2 = center ? h / 2 : h;
-    if (r1 == r2) return Leaf(std::make_shared<Cylinder>(Vec3(0, 0, z1), Vec3(0, 0, z2), r1), s);
-    return Leaf(std::make_shared<Cone>(Vec3(0, 0, z1), Vec3(0, 0, z2), r1, r2), s);
+    const Vec3 p1(0, 0, z1), p2(0, 0, z2);
+    if (r1 == r2) return Leaf<Cylinder>(s, p1, p2, r1);
+    return Leaf<Cone>(s, p1, p2, r1, r2);
   }
 
   // Before tessellating: $fn = 1e9 in a few bytes of text must not allocate a mesh that size.
   void CheckFacetCount(const Statement& s, int64_t vertices) {
-    if (vertices > static_cast<int64_t>(limits_.maxMeshVertices))
-      Fail(s, s.name + "(): $fn/$fa/$fs give " + std::to_string(vertices) +
-                  " vertices, more than " + std::to_string(limits_.maxMeshVertices) +
-                  " (SceneLimits::maxMeshVertices)");
+    CheckLimit(static_cast<uint64_t>(vertices), builder_.limits().maxMeshVertices,
+               "maxMeshVertices", Origin(s.line, s.col),
+               s.name + "(): $fn/$fa/$fs give " + std::to_string(vertices) + " vertices");
   }
 
   NodePtr MeshLeaf(PolyMesh mesh, const Statement& s) {
-    try {
-      return Leaf(std::make_shared<Mesh>(std::move(mesh)), s);
-    } catch (const std::invalid_argument& e) {
-      Fail(s, s.name + "(): " + e.what());
-    }
+    return builder_.SolidMesh(std::move(mesh), Origin(s.line, s.col), s.name + "()");
   }
 
   NodePtr BuildPolyhedron(const Statement& s) {
@@ -973,8 +854,10 @@ class Builder {
       if (inserted) pts.push_back(v);
       remap.push_back(it->second);
     }
+    builder_.CheckMeshSize(pts.size(), fv->items.size(), Origin(s.line, s.col), "polyhedron()");
     PolyMesh mesh;
     mesh.vertices = pts;
+    PolygonTriangulator triangulator;
     for (const Value& f : fv->items) {
       if (f.kind != Value::Kind::kVector) a.Fail(f, "a face must be a list of point indices");
       std::vector<uint32_t> face;
@@ -989,44 +872,38 @@ class Builder {
       }
       while (face.size() > 1 && face.front() == face.back()) face.pop_back();
       if (face.size() < 3) continue;  // a degenerate face bounds nothing
-      TriangulateFace(pts, face, mesh.triangles);
+      triangulator.Triangulate(pts, face, mesh.triangles);
+      builder_.CheckMeshSize(pts.size(), mesh.triangles.size(), Origin(s.line, s.col),
+                             "polyhedron()");
     }
     if (mesh.triangles.empty()) Fail(s, "polyhedron(): no faces with 3 or more points");
-    try {
-      return Leaf(std::make_shared<Mesh>(std::move(mesh)), s);
-    } catch (const std::invalid_argument& e) {
-      Fail(s, std::string("polyhedron() is not a closed solid: ") + e.what());
-    }
+    return builder_.SolidMesh(std::move(mesh), Origin(s.line, s.col), "polyhedron()");
   }
 
   const std::string& path_;
   OpenScadFacets facets_;
-  const SceneLimits& limits_;
-  Scene& scene_;
-  std::map<std::string, int> materialByName_;
-  size_t nodes_ = 0;
+  SceneBuilder& builder_;
 };
 
 }  // namespace
 
 Scene ReadOpenScadCsg(const std::string& text, const std::string& path, OpenScadFacets facets,
                       const SceneLimits& limits) {
-  Scene scene;
-  scene.path = path;
-  scene.format = "openscad";
+  SceneBuilder sceneBuilder(path, "openscad", limits);
+  Scene& scene = sceneBuilder.scene();
   scene.linearOutput = true;  // OpenSCAD's colours are shown as they are
-  Parser parser(text, path, limits);
+  Parser parser(text, path, sceneBuilder);
   const std::vector<Statement> top = parser.File();
   // OpenSCAD's default colour for uncoloured solids (Cornfield scheme: CGAL_FACE_FRONT_COLOR).
   Material base;
   base.name = "openscad-default";
   base.diffuse = Vec3(0xf9, 0xd7, 0x2c) / 255.0;
-  scene.materials.push_back(base);
-  Builder builder(path, facets, limits, scene);
+  sceneBuilder.AddMaterial(base);
+  Builder builder(path, facets, sceneBuilder);
   scene.root = builder.BuildRoot(top);
   if (scene.root && scene.root->material == kNoMaterial) scene.root->material = 0;
   SetOpenScadDefaults(scene);
-  return scene;
+  return sceneBuilder.Finish();
 }
 
 Scene LoadOpenScadCsgFile(const std::string& path, OpenScadFacets facets,

@@ -52,7 +52,8 @@
 #include "primitives/sphere.h"
 #include "primitives/torus.h"
 #include "primitives/triangle.h"
-#include "render/readers/mesh_io.h"
+#include "render/readers/numbers.h"
+#include "render/readers/scene_builder.h"
 
 namespace csgrt {
 
@@ -126,9 +127,11 @@ class TreeBuilder {
     v->boolean = b;
     return true;
   }
-  bool number_integer(int64_t n) { return Number(static_cast<double>(n)); }
-  bool number_unsigned(uint64_t n) { return Number(static_cast<double>(n)); }
-  bool number_float(double d, const std::string&) { return Number(d); }
+  // The value is read again from the text by the readers' number parser (numbers.h), so every
+  // format reads numbers alike; nlohmann has checked the syntax.
+  bool number_integer(int64_t) { return Number(); }
+  bool number_unsigned(uint64_t) { return Number(); }
+  bool number_float(double, const std::string&) { return Number(); }
   bool string(std::string& s) {
     const size_t start = TokenStart();
     JValue* v = Place(JValue::Type::kString, start);
@@ -161,8 +164,14 @@ class TreeBuilder {
     // a number's lookahead), but never beyond the first character that made it fail.
     const size_t lastRead = position > 0 ? position - 1 : 0;
     const size_t at = std::min(TokenStart(), lastRead);
-    if (ex.id == 406) {  // number overflow
-      msg = "number " + msg.substr(msg.find('\'')) + " is out of range (not finite)";
+    if (ex.id == 406) {  // number overflow: the number parser's own wording
+      double ignored;
+      const std::string_view number = text_.substr(at, NumberEnd(at) - at);
+      if (ScanNumber(number, &ignored) != NumberStatus::kOk) {
+        failure_ = ParseFailure{at, "expected a number, found " + Quote(number) +
+                                        ", which is out of range (not finite)"};
+        return false;
+      }
     }
     failure_ = ParseFailure{at, "JSON " + msg};
     return false;
@@ -172,17 +181,24 @@ class TreeBuilder {
   const ParseFailure& failure() const { return failure_; }
 
  private:
-  bool Number(double d) {
+  bool Number() {
     const size_t start = TokenStart();
     JValue* v = Place(JValue::Type::kNumber, start);
     if (!v) return false;
-    v->number = d;
+    const size_t e = NumberEnd(start);
+    if (ScanNumber(text_.substr(start, e - start), &v->number) != NumberStatus::kOk) {
+      failure_ = ParseFailure{start, "a number out of range"};
+      return false;
+    }
+    cursor_ = e;
+    return true;
+  }
+  size_t NumberEnd(size_t start) const {
     size_t e = start;
     while (e < text_.size() &&
            std::string_view("0123456789+-.eE").find(text_[e]) != std::string_view::npos)
       ++e;
-    cursor_ = e;
-    return true;
+    return e;
   }
   bool Leaf(JValue::Type t, size_t length) { return Add(t, length) != nullptr; }
   JValue* Add(JValue::Type t, size_t length) {
@@ -194,9 +210,8 @@ class TreeBuilder {
   bool Open(JValue::Type t) {
     const size_t start = TokenStart();
     if (stack_.size() >= maxDepth_) {
-      failure_ =
-          ParseFailure{start, "nesting is deeper than the limit of " + std::to_string(maxDepth_) +
-                                  " levels (LoadOptions::limits.maxDepth)"};
+      failure_ = ParseFailure{
+          start, LimitMessage("the document is nested too deeply", "maxDepth", maxDepth_)};
       return false;
     }
     JValue* v = Place(t, start);
@@ -216,8 +231,8 @@ class TreeBuilder {
   // the limit, not the file size, bounds the memory a hostile "[1,1,1,...]" can take.
   JValue* Place(JValue::Type t, size_t start) {
     if (++values_ > maxValues_) {
-      failure_ = ParseFailure{start, "the document has more than " + std::to_string(maxValues_) +
-                                         " values (LoadOptions::limits.maxJsonValues)"};
+      failure_ = ParseFailure{
+          start, LimitMessage("the document has too many values", "maxJsonValues", maxValues_)};
       return nullptr;
     }
     JValue* v;
@@ -250,7 +265,7 @@ class TreeBuilder {
   size_t TokenStart() const {
     size_t i = SkipBlank(cursor_);
     if (i < text_.size() && (text_[i] == ',' || text_[i] == ':')) i = SkipBlank(i + 1);
-    return i;
+    return std::min(i, text_.size());
   }
   size_t StringEnd(size_t start) const {
     size_t i = start + 1;
@@ -287,36 +302,37 @@ size_t EditDistance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
-std::string Quote(std::string_view s) {
-  std::string q = "\"";
-  for (char c : s.substr(0, 60)) q += (static_cast<unsigned char>(c) < 0x20) ? '?' : c;
-  if (s.size() > 60) q += "...";
-  return q + "\"";
-}
-
 std::string Join(const std::vector<std::string>& v, const char* sep = ", ") {
   std::string s;
   for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
   return s;
 }
 
-std::string Num(double d) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", d);
-  return buf;
-}
+std::string Num(double d) { return FormatNumber(d); }
 
-const char* const kShapeKeys[] = {"sphere", "box",          "cylinder",  "cone",
-                                  "torus",  "halfspace",    "triangle",  "mesh",
-                                  "union",  "intersection", "difference"};
+class SceneReader;
+class ShapeArgs;
+
+// One row per JSON shape: its key, its fields, and how it is built from them. The node keys,
+// the "needs one shape" message and the dispatch all come from this table, so adding a shape
+// to the format is adding a row. Builders check only what the format itself means (which
+// alternative forms go together); the primitive's constructor checks the geometry, and its
+// std::invalid_argument becomes an error at the shape (SceneBuilder::Primitive).
+struct ShapeRow {
+  const char* key;
+  std::vector<const char*> fields;
+  std::shared_ptr<const Primitive> (*build)(const ShapeArgs&);
+};
+extern const std::vector<ShapeRow> kShapes;
+
+const char* const kOperatorKeys[] = {"union", "intersection", "difference"};
 
 class SceneReader {
  public:
   SceneReader(const std::string& text, const std::string& path, const LoadOptions& options)
-      : text_(text), path_(path), options_(options) {
+      : text_(text), path_(path), options_(options), builder_(path, "json", options.limits) {
     for (size_t i = 0; i < text.size(); ++i)
       if (text[i] == '\n') lineStarts_.push_back(i + 1);
-    baseDir_ = std::filesystem::path(path).parent_path();
   }
 
   Scene Read() {
@@ -324,13 +340,12 @@ class SceneReader {
     const bool ok = nlohmann::json::sax_parse(text_, &builder, nlohmann::json::input_format_t::json,
                                               /*strict=*/true, /*ignore_comments=*/true);
     if (!ok) Fail(builder.failure().offset, builder.failure().message);
-    scene_.path = path_;
-    scene_.format = "json";
     ReadTop(builder.root());
-    return std::move(scene_);
+    return builder_.Finish();
   }
 
  private:
+  friend class ShapeArgs;
   // ---- positions and errors ---------------------------------------------------------------------
   std::pair<int, int> LineColumn(size_t offset) const {
     offset = std::min(offset, text_.size());
@@ -356,7 +371,10 @@ class SceneReader {
    public:
     Fields(const SceneReader& r, const JValue& v, std::string what,
            std::initializer_list<const char*> allowed)
-        : r_(r), v_(v), what_(std::move(what)), allowed_(allowed) {
+        : Fields(r, v, std::move(what), std::vector<const char*>(allowed)) {}
+    Fields(const SceneReader& r, const JValue& v, std::string what,
+           std::vector<const char*> allowed)
+        : r_(r), v_(v), what_(std::move(what)), allowed_(std::move(allowed)) {
       if (v.type != JValue::Type::kObject)
         r.Fail(v, what_ + " must be an object, got " + TypeName(v));
       found_.assign(allowed_.size(), nullptr);
@@ -428,8 +446,8 @@ class SceneReader {
       Fail(v, Quote(name) + " must be a whole number, got " + Num(d));
     if (d < 1) Fail(v, Quote(name) + " must be at least 1, got " + Num(d));
     if (d > static_cast<double>(max))
-      Fail(v, Quote(name) + " is " + Num(d) + ", above the limit of " + std::to_string(max) +
-                  " (LoadOptions::limits." + limitName + ")");
+      ThrowLimitExceeded(Origin(v), Quote(name) + " is " + Num(d), limitName,
+                         static_cast<uint64_t>(max));
     return static_cast<int>(d);
   }
   const std::string& String(const JValue& v, const std::string& name) const {
@@ -545,10 +563,10 @@ class SceneReader {
       scene_.height = Count(*h, "height", L.maxHeight, "maxHeight");
     if (const JValue* s = f.Get("samples"))
       scene_.samples = Count(*s, "samples", L.maxSamples, "maxSamples");
-    if (int64_t{scene_.width} * scene_.height > L.maxPixels)
-      Fail(v, "image is " + std::to_string(scene_.width) + " x " + std::to_string(scene_.height) +
-                  " pixels, above the limit of " + std::to_string(L.maxPixels) +
-                  " (LoadOptions::limits.maxPixels)");
+    CheckLimit(static_cast<uint64_t>(int64_t{scene_.width} * scene_.height),
+               static_cast<uint64_t>(L.maxPixels), "maxPixels", Origin(v),
+               "the image is " + std::to_string(scene_.width) + " x " +
+                   std::to_string(scene_.height) + " pixels");
   }
 
   void ReadLights(const JValue& v) {
@@ -590,8 +608,16 @@ class SceneReader {
     Material m;
     m.name = name;
     if (const JValue* d = f.Get("diffuse")) m.diffuse = Color(*d, "diffuse");
-    if (const JValue* s = f.Get("specular")) m.specular = Color(*s, "specular");
-    if (const JValue* s = f.Get("shininess")) m.shininess = NonNegative(*s, "shininess");
+    // Read and checked, so scenes that set them stay valid, but the shader has no highlight
+    // term yet: said once per file.
+    if (const JValue* s = f.Get("specular")) {
+      m.specular = Color(*s, "specular");
+      builder_.NotRendered(Origin(*s), "\"specular\"", kNoHighlights);
+    }
+    if (const JValue* s = f.Get("shininess")) {
+      m.shininess = NonNegative(*s, "shininess");
+      builder_.NotRendered(Origin(*s), "\"shininess\"", kNoHighlights);
+    }
     return m;
   }
 
@@ -600,30 +626,29 @@ class SceneReader {
       Fail(v, "\"materials\" must be an object mapping names to materials, got " + TypeName(v));
     for (size_t k = 0; k < v.keys.size(); ++k) {
       const std::string& name = v.keys[k];
-      if (!materialIndex_.emplace(name, static_cast<int>(scene_.materials.size())).second)
+      if (builder_.FindMaterial(name) >= 0)
         Fail(v.keyOffsets[k], "duplicate material " + Quote(name));
-      scene_.materials.push_back(ReadMaterial(v.items[k], name, "material " + Quote(name)));
+      builder_.AddMaterial(ReadMaterial(v.items[k], name, "material " + Quote(name)));
     }
   }
 
   int MaterialRef(const JValue& v) {
-    if (v.type == JValue::Type::kObject) {
-      scene_.materials.push_back(
+    if (v.type == JValue::Type::kObject)
+      return builder_.AddMaterial(
           ReadMaterial(v, "<inline " + Origin(v).ToString() + ">", "material"));
-      return static_cast<int>(scene_.materials.size() - 1);
-    }
     const std::string& name = String(v, "material");
-    const auto it = materialIndex_.find(name);
-    if (it == materialIndex_.end()) {
+    const int index = name.rfind("<inline ", 0) == 0 ? -1 : builder_.FindMaterial(name);
+    if (index < 0) {
       std::vector<std::string> names;
-      for (const auto& [n, i] : materialIndex_) names.push_back(n);
+      for (const Material& m : builder_.scene().materials)
+        if (m.name.rfind("<inline ", 0) != 0) names.push_back(m.name);
       std::sort(names.begin(), names.end());
       Fail(v, "unknown material " + Quote(name) + " (" +
                   (names.empty() ? std::string("\"materials\" defines none")
                                  : "defined: " + Join(names)) +
                   ")");
     }
-    return it->second;
+    return index;
   }
 
   // ---- nodes ------------------------------------------------------------------------------------
@@ -635,42 +660,55 @@ class SceneReader {
     bool on_;
   };
 
+  static const std::vector<const char*>& NodeKeys() {
+    static const std::vector<const char*> keys = [] {
+      std::vector<const char*> k;
+      for (const ShapeRow& row : kShapes) k.push_back(row.key);
+      for (const char* op : kOperatorKeys) k.push_back(op);
+      for (const char* extra : {"material", "transform", "cut_material"}) k.push_back(extra);
+      return k;
+    }();
+    return keys;
+  }
+
   NodePtr ReadNode(const JValue& v) {
-    if (++nodeCount_ > options_.limits.maxNodes)
-      Fail(v, "the scene has more than " + std::to_string(options_.limits.maxNodes) +
-                  " nodes (LoadOptions::limits.maxNodes)");
+    builder_.CountNode(Origin(v));
     if (v.type != JValue::Type::kObject)
       Fail(v, "a scene node must be an object such as {\"sphere\": {...}}, got " + TypeName(v));
-    Fields f(*this, v, "node",
-             {"sphere", "box", "cylinder", "cone", "torus", "halfspace", "triangle", "mesh",
-              "union", "intersection", "difference", "material", "transform", "cut_material"});
+    const std::vector<const char*>& keys = NodeKeys();
+    Fields f(*this, v, "node", keys);
+    const size_t kinds = keys.size() - 3;  // the shapes and the operators
     const char* kind = nullptr;
     const JValue* body = nullptr;
-    for (const char* k : kShapeKeys)
-      if (const JValue* b = f.Get(k)) {
+    size_t which = 0;
+    for (size_t i = 0; i < kinds; ++i)
+      if (const JValue* b = f.Get(keys[i])) {
         if (kind)
           Fail(*b, "a node holds exactly one shape or operator, but this one has both " +
-                       Quote(kind) + " and " + Quote(k) + " (put them in a \"union\")");
-        kind = k;
+                       Quote(kind) + " and " + Quote(keys[i]) + " (put them in a \"union\")");
+        kind = keys[i];
         body = b;
+        which = i;
       }
-    if (!kind)
-      Fail(v,
-           "a node needs one shape or operator key: sphere, box, cylinder, cone, torus, "
-           "halfspace, triangle, mesh, union, intersection or difference");
+    if (!kind) {
+      std::string list;
+      for (size_t i = 0; i < kinds; ++i)
+        list += std::string(i == 0 ? "" : i + 1 == kinds ? " or " : ", ") + keys[i];
+      Fail(v, "a node needs one shape or operator key: " + list);
+    }
 
     int material = kNoMaterial;
     if (const JValue* m = f.Get("material")) material = MaterialRef(*m);
 
-    const std::string k = kind;
     NodePtr node;
-    if (k == "union" || k == "intersection" || k == "difference") {
+    if (which < kShapes.size()) {
+      node = ReadShape(kShapes[which], *body);
+    } else {
+      const std::string k = kind;
       const NodeKind op = k == "union"          ? NodeKind::kUnion
                           : k == "intersection" ? NodeKind::kIntersection
                                                 : NodeKind::kDifference;
       node = ReadOperator(op, *body, k);
-    } else {
-      node = MakePrimitive(ReadPrimitive(k, *body));
     }
     node->material = material;
     node->origin = Origin(v);
@@ -686,6 +724,8 @@ class SceneReader {
     if (const JValue* t = f.Get("transform")) node->transform = ReadTransform(*t);
     return node;
   }
+
+  NodePtr ReadShape(const ShapeRow& row, const JValue& body);
 
   NodePtr ReadOperator(NodeKind op, const JValue& v, const std::string& name) {
     Array(v, name, "nodes");
@@ -705,122 +745,7 @@ class SceneReader {
                     "a difference (use a closed mesh)");
       children.push_back(std::move(child));
     }
-    return MakeOperator(op, std::move(children));
-  }
-
-  std::shared_ptr<const Primitive> ReadPrimitive(const std::string& k, const JValue& v) {
-    try {
-      return BuildPrimitive(k, v);
-    } catch (const std::invalid_argument& e) {
-      // The primitive's own checks, for anything the reader did not catch first.
-      Fail(v, e.what());
-    }
-  }
-
-  std::shared_ptr<const Primitive> BuildPrimitive(const std::string& k, const JValue& v) {
-    if (k == "sphere") {
-      Fields f(*this, v, "sphere", {"center", "radius"});
-      const Vec3 c = f.Get("center") ? Vector(*f.Get("center"), "center") : Vec3::Zero();
-      return std::make_shared<Sphere>(c, Positive(f.Need("radius"), "radius"));
-    }
-    if (k == "box") {
-      Fields f(*this, v, "box", {"min", "max", "size", "center"});
-      if (const JValue* s = f.Get("size")) {
-        if (const JValue* m = f.Get(f.Get("min") ? "min" : "max"))
-          Fail(*m, "box takes \"min\"/\"max\" or \"size\"/\"center\", not both");
-        Vec3 size = s->type == JValue::Type::kNumber ? Vec3::Constant(Number(*s, "size"))
-                                                     : Vector(*s, "size");
-        if (!(size.array() > 0).all())
-          Fail(*s, "box \"size\" must be positive on every axis, got " + ToString(size));
-        const Vec3 c = f.Get("center") ? Vector(*f.Get("center"), "center") : Vec3::Zero();
-        return std::make_shared<Box>(c - 0.5 * size, c + 0.5 * size);
-      }
-      if (const JValue* c = f.Get("center")) Fail(*c, "box \"center\" goes with \"size\"");
-      const Vec3 lo = Vector(f.Need("min"), "min");
-      const Vec3 hi = Vector(f.Need("max"), "max");
-      if (!(lo.array() < hi.array()).all())
-        Fail(v, "degenerate box: \"min\" " + ToString(lo) + " must be below \"max\" " +
-                    ToString(hi) + " on every axis");
-      return std::make_shared<Box>(lo, hi);
-    }
-    if (k == "cylinder") {
-      Fields f(*this, v, "cylinder", {"p0", "p1", "radius", "center", "axis", "height"});
-      const double r = Positive(f.Need("radius"), "radius");
-      if (const JValue* h = f.Get("height")) {
-        if (const JValue* p = f.Get(f.Get("p0") ? "p0" : "p1"))
-          Fail(*p, "cylinder takes \"p0\"/\"p1\" or \"center\"/\"axis\"/\"height\", not both");
-        const double height = Positive(*h, "height");
-        const Vec3 c = f.Get("center") ? Vector(*f.Get("center"), "center") : Vec3::Zero();
-        const Vec3 axis =
-            f.Get("axis") ? NonZeroVector(*f.Get("axis"), "axis").normalized() : Vec3(0, 0, 1);
-        return std::make_shared<Cylinder>(c - 0.5 * height * axis, c + 0.5 * height * axis, r);
-      }
-      for (const char* key : {"center", "axis"})
-        if (const JValue* e = f.Get(key))
-          Fail(*e, "cylinder " + Quote(key) + " goes with \"height\" (or use \"p0\"/\"p1\")");
-      const Vec3 p0 = Vector(f.Need("p0"), "p0"), p1 = Vector(f.Need("p1"), "p1");
-      if (p0 == p1) Fail(v, "degenerate cylinder: \"p0\" and \"p1\" are the same point");
-      return std::make_shared<Cylinder>(p0, p1, r);
-    }
-    if (k == "cone") {
-      Fields f(*this, v, "cone", {"p0", "p1", "r0", "r1"});
-      const Vec3 p0 = Vector(f.Need("p0"), "p0"), p1 = Vector(f.Need("p1"), "p1");
-      const double r0 = NonNegative(f.Need("r0"), "r0"), r1 = NonNegative(f.Need("r1"), "r1");
-      if (r0 == 0 && r1 == 0) Fail(v, "degenerate cone: \"r0\" and \"r1\" are both 0");
-      if (p0 == p1) Fail(v, "degenerate cone: \"p0\" and \"p1\" are the same point");
-      return std::make_shared<Cone>(p0, p1, r0, r1);
-    }
-    if (k == "torus") {
-      Fields f(*this, v, "torus", {"center", "axis", "major", "minor"});
-      const Vec3 c = f.Get("center") ? Vector(*f.Get("center"), "center") : Vec3::Zero();
-      const Vec3 axis = f.Get("axis") ? NonZeroVector(*f.Get("axis"), "axis") : Vec3(0, 0, 1);
-      const double major = Positive(f.Need("major"), "major");
-      const double minor = Positive(f.Need("minor"), "minor");
-      return std::make_shared<Torus>(c, axis, major, minor);
-    }
-    if (k == "halfspace") {
-      Fields f(*this, v, "halfspace", {"normal", "offset"});
-      const Vec3 n = NonZeroVector(f.Need("normal"), "normal");
-      const double offset = f.Get("offset") ? Number(*f.Get("offset"), "offset") : 0.0;
-      return std::make_shared<HalfSpace>(n, offset);
-    }
-    if (k == "triangle") {
-      Fields f(*this, v, "triangle", {"vertices"});
-      const JValue& vs = f.Need("vertices");
-      if (vs.type != JValue::Type::kArray || vs.items.size() != 3)
-        Fail(vs, "triangle \"vertices\" must be an array of 3 points");
-      Vec3 p[3];
-      for (int i = 0; i < 3; ++i) p[i] = Vector(vs.items[i], "vertices[" + std::to_string(i) + "]");
-      if ((p[1] - p[0]).cross(p[2] - p[0]).squaredNorm() == 0)
-        Fail(vs, "degenerate triangle: the vertices are collinear (zero area)");
-      return std::make_shared<Triangle>(p[0], p[1], p[2]);
-    }
-    if (k == "mesh") {
-      Fields f(*this, v, "mesh", {"file"});
-      const JValue& file = f.Need("file");
-      const std::string& name = String(file, "file");
-      if (name.empty()) Fail(file, "mesh \"file\" is empty");
-      std::filesystem::path p(name);
-      if (p.is_relative()) p = baseDir_ / p;
-      std::error_code ec;
-      if (!std::filesystem::is_regular_file(p, ec))
-        Fail(file, "mesh file " + Quote(name) + " not found (looked for \"" +
-                       std::filesystem::absolute(p, ec).string() + "\"" +
-                       "; relative paths start at the scene file's folder)");
-      try {
-        MeshLimits limits;
-        limits.maxVertices = options_.limits.maxMeshVertices;
-        limits.maxTriangles = options_.limits.maxMeshTriangles;
-        return LoadSolidMesh(p.string(), limits);
-      } catch (const InputError& e) {
-        // The mesh file's own error, with where the scene uses it.
-        throw InputError(e.file(), e.line(), e.column(),
-                         e.message() + " (mesh used at " + Origin(file).ToString() + ")");
-      } catch (const std::invalid_argument& e) {
-        Fail(file, "mesh " + Quote(name) + ": " + e.what());
-      }
-    }
-    throw std::logic_error("scene reader: unhandled shape " + k);
+    return builder_.Operator(op, std::move(children), Origin(v));
   }
 
   // ---- transforms -------------------------------------------------------------------------------
@@ -888,15 +813,138 @@ class SceneReader {
     }
   }
 
+  static constexpr const char* kNoHighlights =
+      "the shader draws ambient and Lambertian light only (no highlights)";
+
   const std::string& text_;
   const std::string& path_;
   const LoadOptions& options_;
   std::vector<size_t> lineStarts_;
-  std::filesystem::path baseDir_;
-  Scene scene_;
-  std::unordered_map<std::string, int> materialIndex_;
-  size_t nodeCount_ = 0;
+  SceneBuilder builder_;
+  Scene& scene_ = builder_.scene();
   int insideSolidOp_ = 0;
+};
+
+// What a shape's builder sees: its fields, typed and located.
+class ShapeArgs {
+ public:
+  ShapeArgs(SceneReader& r, const JValue& body, const ShapeRow& row)
+      : r_(r), f_(r, body, row.key, row.fields) {}
+
+  const JValue* Get(const char* key) const { return f_.Get(key); }
+  [[noreturn]] void Fail(const JValue& v, const std::string& message) const { r_.Fail(v, message); }
+  double Number(const char* key) const { return r_.Number(f_.Need(key), key); }
+  double NumberOr(const char* key, double fallback) const {
+    const JValue* v = Get(key);
+    return v ? r_.Number(*v, key) : fallback;
+  }
+  double Positive(const JValue& v, const char* key) const { return r_.Positive(v, key); }
+  Vec3 Vector(const char* key) const { return r_.Vector(f_.Need(key), key); }
+  Vec3 Vector(const JValue& v, const std::string& name) const { return r_.Vector(v, name); }
+  Vec3 VectorOr(const char* key, const Vec3& fallback) const {
+    const JValue* v = Get(key);
+    return v ? r_.Vector(*v, key) : fallback;
+  }
+  Vec3 NonZeroVector(const JValue& v, const char* key) const { return r_.NonZeroVector(v, key); }
+  // A number (the same on every axis) or [x, y, z].
+  Vec3 Scalable(const JValue& v, const char* key) const {
+    return v.type == JValue::Type::kNumber ? Vec3::Constant(r_.Number(v, key)) : r_.Vector(v, key);
+  }
+  const JValue& Need(const char* key) const { return f_.Need(key); }
+  // The solid in the mesh file named by `key`, found beside the scene file.
+  std::shared_ptr<const Primitive> SolidMesh(const char* key) const {
+    const JValue& file = f_.Need(key);
+    return r_.builder_.ReadSolidMesh(r_.String(file, key), r_.Origin(file));
+  }
+
+ private:
+  SceneReader& r_;
+  SceneReader::Fields f_;
+};
+
+NodePtr SceneReader::ReadShape(const ShapeRow& row, const JValue& body) {
+  const ShapeArgs args(*this, body, row);
+  return builder_.Primitive(Origin(body), [&] { return row.build(args); });
+}
+
+// Alternatives that may not be mixed: `key` (of one form) is refused next to `other`.
+void NotBoth(const ShapeArgs& a, const char* key, std::initializer_list<const char*> others,
+             const std::string& message) {
+  if (!a.Get(key)) return;
+  for (const char* o : others)
+    if (const JValue* v = a.Get(o)) a.Fail(*v, message);
+}
+
+const std::vector<ShapeRow> kShapes = {
+    {"sphere",
+     {"center", "radius"},
+     [](const ShapeArgs& a) -> std::shared_ptr<const Primitive> {
+       return std::make_shared<Sphere>(a.VectorOr("center", Vec3::Zero()), a.Number("radius"));
+     }},
+    {"box",
+     {"min", "max", "size", "center"},
+     [](const ShapeArgs& a) -> std::shared_ptr<const Primitive> {
+       if (const JValue* s = a.Get("size")) {
+         NotBoth(a, "size", {"min", "max"},
+                 "box takes \"min\"/\"max\" or \"size\"/\"center\", not both");
+         const Vec3 size = a.Scalable(*s, "size");
+         const Vec3 c = a.VectorOr("center", Vec3::Zero());
+         return std::make_shared<Box>(c - 0.5 * size, c + 0.5 * size);
+       }
+       if (const JValue* c = a.Get("center")) a.Fail(*c, "box \"center\" goes with \"size\"");
+       return std::make_shared<Box>(a.Vector("min"), a.Vector("max"));
+     }},
+    {"cylinder",
+     {"p0", "p1", "radius", "center", "axis", "height"},
+     [](const ShapeArgs& a) -> std::shared_ptr<const Primitive> {
+       const double r = a.Number("radius");
+       if (const JValue* h = a.Get("height")) {
+         NotBoth(a, "height", {"p0", "p1"},
+                 "cylinder takes \"p0\"/\"p1\" or \"center\"/\"axis\"/\"height\", not both");
+         // A negative height would turn the cylinder over, not fail: the format refuses it.
+         const double height = a.Positive(*h, "height");
+         const Vec3 c = a.VectorOr("center", Vec3::Zero());
+         const Vec3 axis =
+             a.Get("axis") ? a.NonZeroVector(*a.Get("axis"), "axis").normalized() : Vec3(0, 0, 1);
+         return std::make_shared<Cylinder>(c - 0.5 * height * axis, c + 0.5 * height * axis, r);
+       }
+       for (const char* key : {"center", "axis"})
+         if (const JValue* e = a.Get(key))
+           a.Fail(*e, "cylinder " + Quote(key) + " goes with \"height\" (or use \"p0\"/\"p1\")");
+       return std::make_shared<Cylinder>(a.Vector("p0"), a.Vector("p1"), r);
+     }},
+    {"cone",
+     {"p0", "p1", "r0", "r1"},
+     [](const ShapeArgs& a) -> std::shared_ptr<const Primitive> {
+       return std::make_shared<Cone>(a.Vector("p0"), a.Vector("p1"), a.Number("r0"),
+                                     a.Number("r1"));
+     }},
+    {"torus",
+     {"center", "axis", "major", "minor"},
+     [](const ShapeArgs& a) -> std::shared_ptr<const Primitive> {
+       return std::make_shared<Torus>(a.VectorOr("center", Vec3::Zero()),
+                                      a.VectorOr("axis", Vec3(0, 0, 1)), a.Number("major"),
+                                      a.Number("minor"));
+     }},
+    {"halfspace",
+     {"normal", "offset"},
+     [](const ShapeArgs& a) -> std::shared_ptr<const Primitive> {
+       return std::make_shared<HalfSpace>(a.Vector("normal"), a.NumberOr("offset", 0.0));
+     }},
+    {"triangle",
+     {"vertices"},
+     [](const ShapeArgs& a) -> std::shared_ptr<const Primitive> {
+       const JValue& vs = a.Need("vertices");
+       if (vs.type != JValue::Type::kArray || vs.items.size() != 3)
+         a.Fail(vs, "triangle \"vertices\" must be an array of 3 points");
+       Vec3 p[3];
+       for (int i = 0; i < 3; ++i)
+         p[i] = a.Vector(vs.items[i], "vertices[" + std::to_string(i) + "]");
+       return std::make_shared<Triangle>(p[0], p[1], p[2]);
+     }},
+    {"mesh",
+     {"file"},
+     [](const ShapeArgs& a) -> std::shared_ptr<const Primitive> { return a.SolidMesh("file"); }},
 };
 
 }  // namespace

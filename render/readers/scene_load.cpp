@@ -9,6 +9,7 @@
 
 #include "csg/base/input_error.h"
 #include "render/readers/mit6837.h"
+#include "render/readers/numbers.h"
 #include "render/readers/openscad_csg.h"
 #include "render/readers/openscad_scad.h"
 #include "render/readers/scene_json.h"
@@ -16,11 +17,6 @@
 namespace csgrt {
 
 namespace {
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 // True when the first thing after whitespace and comments is '{'.
 bool LooksLikeJson(std::string_view t) {
@@ -70,9 +66,7 @@ std::string ReadSceneFile(const std::string& path, uint64_t maxBytes) {
   while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
     if (text.size() + n > maxBytes) {
       std::fclose(f);
-      throw InputError(
-          path, 0, 0,
-          "file is larger than the limit of " + std::to_string(maxBytes) + " bytes (maxFileBytes)");
+      ThrowLimitExceeded(SourceLoc{path}, "the file is too large", "maxFileBytes", maxBytes);
     }
     text.append(buf, n);
   }
@@ -82,7 +76,9 @@ std::string ReadSceneFile(const std::string& path, uint64_t maxBytes) {
   return text;
 }
 
-Scene LoadScene(const std::string& path, const LoadOptions& options) {
+namespace {
+
+Scene ReadScene(const std::string& path, const LoadOptions& options) {
   const std::string text = ReadSceneFile(path, options.limits.maxFileBytes);
   std::string format = options.format.empty() ? "auto" : options.format;
   if (format == "auto") {
@@ -109,6 +105,15 @@ Scene LoadScene(const std::string& path, const LoadOptions& options) {
   throw InputError(
       path, 0, 0,
       "unknown scene format \"" + format + "\" (supported: " + SupportedSceneFormats() + ")");
+}
+
+}  // namespace
+
+Scene LoadScene(const std::string& path, const LoadOptions& options) {
+  Scene scene = ReadScene(path, options);
+  if (options.printWarnings)
+    for (const Warning& w : scene.warnings) std::fprintf(stderr, "%s\n", w.ToString().c_str());
+  return scene;
 }
 
 CsgTree CompileSceneTree(const Scene& scene, const CsgTree::Options& options) {

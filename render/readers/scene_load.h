@@ -12,24 +12,10 @@
 #include <string>
 
 #include "csg/tree.h"
+#include "render/readers/limits.h"  // SceneLimits
 #include "render/scene.h"
 
 namespace csgrt {
-
-// Limits that keep a hostile or mistaken file from exhausting memory or time. Each one is
-// reported by name when exceeded, so a user who needs more knows what to raise.
-struct SceneLimits {
-  uint64_t maxFileBytes = uint64_t{1} << 30;  // size of the scene file itself (1 GiB)
-  int maxWidth = 16384;                       // image.width
-  int maxHeight = 16384;                      // image.height
-  int64_t maxPixels = int64_t{1} << 26;       // width * height (67 M, e.g. 8192 x 8192)
-  int maxSamples = 4096;                      // image.samples (per pixel)
-  size_t maxDepth = 1000;                     // nesting depth of the document (JSON levels)
-  size_t maxJsonValues = 2'000'000;           // numbers, strings, arrays... in a JSON document
-  size_t maxNodes = 2'000'000;                // shapes and operators in the scene tree
-  size_t maxMeshVertices = 10'000'000;        // per mesh file
-  size_t maxMeshTriangles = 10'000'000;       // per mesh file
-};
 
 struct LoadOptions {
   // "auto" (by extension, then by content) or a reader's name: "json".
@@ -38,6 +24,9 @@ struct LoadOptions {
   // Reader-specific options go below, one member (or struct) per reader.
   // OpenSCAD (.csg, .scad): "exact" quadrics or "openscad" (tessellated as OpenSCAD 2021 does).
   std::string facets = "exact";
+  // What was read but is not rendered (Scene::warnings) goes to stderr as FILE:LINE:COL: warning:
+  // ..., once per file and field; false leaves them to the caller.
+  bool printWarnings = true;
 };
 
 // Reads and parses a scene file. Relative file references inside it (meshes) are resolved

@@ -10,6 +10,8 @@
 #include <system_error>
 
 #include "csg/base/input_error.h"
+#include "render/readers/lexer.h"
+#include "render/readers/numbers.h"
 
 namespace csgrt {
 
@@ -23,58 +25,27 @@ void AppendNumber(double d, std::string& out) {
   out.append(buf, r.ptr);
 }
 
-namespace {
-
-bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-std::string Shown(std::string_view token) {
-  std::string s(token.substr(0, 40));
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 0x20) c = '?';
-  return "\"" + s + (token.size() > 40 ? "...\"" : "\"");
-}
-
-}  // namespace
-
 void SpansProtocol::AnswerLine(std::string_view line, size_t lineNumber, std::string& out) {
-  auto fail = [&](size_t col0, const std::string& msg) {
-    throw InputError(inputName_, static_cast<int>(lineNumber), static_cast<int>(col0 + 1), msg);
-  };
-  size_t i = 0;
-  while (i < line.size() && IsBlank(line[i])) ++i;
-  if (i == line.size() || line[i] == '#') return;
+  // Words on one line, numbered as the line is (render/readers/lexer.h).
+  Lexer lex(line, inputName_, LexerOptions{}, static_cast<int>(lineNumber));
+  std::vector<Token>& tok = tokens_;
+  lex.NextLine(tok);
+  if (tok.empty() || tok[0].text[0] == '#') return;
 
   static const char* const kNames[6] = {"ox", "oy", "oz", "dx", "dy", "dz"};
   double v[6];
-  size_t col[6];
-  for (int k = 0; k < 6; ++k) {
-    while (i < line.size() && IsBlank(line[i])) ++i;
-    if (i == line.size())
-      fail(i, "expected 6 numbers \"ox oy oz dx dy dz\", got " + std::to_string(k) + " (missing " +
-                  kNames[k] + ")");
-    size_t e = i;
-    while (e < line.size() && !IsBlank(line[e])) ++e;
-    const std::string_view token = line.substr(i, e - i);
-    // from_chars takes no leading '+'; people write one.
-    const size_t skip = token.size() > 1 && token[0] == '+' && token[1] != '-' ? 1 : 0;
-    const auto r = std::from_chars(token.data() + skip, token.data() + token.size(), v[k]);
-    if (r.ec == std::errc::result_out_of_range)
-      fail(i, "expected a finite number for " + std::string(kNames[k]) + ", got " + Shown(token) +
-                  " (out of range)");
-    if (r.ec != std::errc() || r.ptr != token.data() + token.size())
-      fail(i, "expected a number for " + std::string(kNames[k]) + ", got " + Shown(token));
-    if (!std::isfinite(v[k]))
-      fail(i, "expected a finite number for " + std::string(kNames[k]) + ", got " + Shown(token));
-    col[k] = i;
-    i = e;
+  for (size_t k = 0; k < 6; ++k) {
+    if (k == tok.size())
+      throw InputError(lex.Loc(static_cast<int>(lineNumber), static_cast<int>(line.size()) + 1),
+                       "expected 6 numbers \"ox oy oz dx dy dz\", got " + std::to_string(k) +
+                           " (missing " + kNames[k] + ")");
+    v[k] = lex.Number(tok[k], kNames[k]);
   }
-  while (i < line.size() && IsBlank(line[i])) ++i;
-  if (i < line.size())
-    fail(i, "expected the end of the line after 6 numbers, got " +
-                Shown(line.substr(i, line.find_first_of(" \t", i) - i)));
+  if (tok.size() > 6)
+    lex.Fail(tok[6], "expected the end of the line after 6 numbers, got " + Quote(tok[6].text));
   const Ray ray{Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5])};
   if (ray.d.squaredNorm() == 0 || !std::isfinite(ray.d.squaredNorm()))
-    fail(col[3], "expected a non-zero direction of moderate size, got " + ToString(ray.d));
+    lex.Fail(tok[3], "expected a non-zero direction of moderate size, got " + ToString(ray.d));
 
   tree_.Spans(ray, range_, spans_, scratch_);
   ++rays_;

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "csg/tree.h"
+#include "render/readers/lexer.h"
 
 namespace csgrt {
 
@@ -40,6 +41,7 @@ class SpansProtocol {
   SpanList spans_;
   EvalScratch scratch_;
   size_t rays_ = 0;
+  std::vector<Token> tokens_;  // one line's, reused
 };
 
 // Appends d with 17 significant digits (enough to read the same double back); inf and -inf as

@@ -160,12 +160,13 @@ TEST_F(Limits, ImageSizeAndSamplesInTheScene) {
   EXPECT_EQ(LoadError(scene("{\"width\": 640, \"height\": 480, \"samples\": 4}"), o), "");
   EXPECT_HAS(
       LoadError(scene("{\"width\": 20000}"), o),
-      "img.json:1:21: \"width\" is 20000, above the limit of 16384 (LoadOptions::limits.maxWidth)");
+      "img.json:1:21: \"width\" is 20000: limit maxWidth = 16384 exceeded (raise with --limit "
+      "maxWidth=...)");
   EXPECT_HAS(LoadError(scene("{\"height\": 20000}"), o), "maxHeight");
   EXPECT_HAS(LoadError(scene("{\"width\": 16000, \"height\": 16000}"), o), "maxPixels");
   EXPECT_HAS(LoadError(scene("{\"samples\": 5000}"), o), "maxSamples");
   o.limits.maxSamples = 2;
-  EXPECT_HAS(LoadError(scene("{\"samples\": 4}"), o), "above the limit of 2");
+  EXPECT_HAS(LoadError(scene("{\"samples\": 4}"), o), "limit maxSamples = 2 exceeded");
 }
 
 TEST_F(Limits, ImageSizeAndSamplesOnTheCommandLine) {
@@ -216,7 +217,8 @@ TEST_F(Limits, SceneFileSize) {
   o.limits.maxFileBytes = 1000;
   EXPECT_HAS(LoadError(path, o), "maxFileBytes");
   const std::string csg = Write("big.csg", "sphere(r = 1);\n" + std::string(100'000, ' '));
-  EXPECT_HAS(LoadError(csg, o), "larger than the limit of 1000 bytes");
+  EXPECT_HAS(LoadError(csg, o),
+             "big.csg: the file is too large: limit maxFileBytes = 1000 exceeded");
 }
 
 std::string CubeObj() {
@@ -233,10 +235,10 @@ TEST_F(Limits, MeshSizeThroughJsonAndMit) {
     LoadOptions o;
     EXPECT_EQ(LoadError(path, o), "") << path;
     o.limits.maxMeshTriangles = 11;
-    EXPECT_HAS(LoadError(path, o), "too many triangles (the limit is 11)");
+    EXPECT_HAS(LoadError(path, o), "too many triangles: limit maxMeshTriangles = 11 exceeded");
     o = {};
     o.limits.maxMeshVertices = 7;
-    EXPECT_HAS(LoadError(path, o), "too many vertices (the limit is 7)");
+    EXPECT_HAS(LoadError(path, o), "too many vertices: limit maxMeshVertices = 7 exceeded");
   }
 }
 
@@ -249,7 +251,7 @@ TEST_F(Limits, MeshFileSize) {
     LoadMesh(path, l);
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_HAS(std::string(e.what()), "MeshLimits::maxFileBytes");
+    EXPECT_HAS(std::string(e.what()), "limit maxFileBytes = 1000 exceeded");
   }
   // An endless "file" named by a scene stops at the limit instead of eating memory.
   const std::string mit =
@@ -262,11 +264,12 @@ TEST_F(Limits, MeshFileSize) {
     o.limits.maxFileBytes = 1 << 20;
     const auto t0 = std::chrono::steady_clock::now();
     const std::string e = LoadError(m2, o);
-    EXPECT_HAS(e, "zero2.txt:3:25: cannot read the mesh");
-    EXPECT_HAS(e, "maxFileBytes");
+    // The error is the mesh file's, and says where the scene uses it.
+    EXPECT_HAS(e, "zero.obj: the file is too large: limit maxFileBytes = 1048576 exceeded");
+    EXPECT_HAS(e, "(mesh used at " + m2 + ":3:25)");
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30);
   }
-  EXPECT_HAS(LoadError(mit, {}), "zero.txt:3:25: cannot read the mesh");
+  EXPECT_HAS(LoadError(mit, {}), "zero.txt:3:25: mesh file \"/dev/zero.obj\" not found");
 }
 
 TEST_F(Limits, OpenScadFacetCount) {
@@ -276,7 +279,7 @@ TEST_F(Limits, OpenScadFacetCount) {
   for (const std::string fn : {"1e9", "1e300"}) {
     const std::string path = Write("fn.csg", "union() {\n  sphere($fn = " + fn + ", r = 1);\n}\n");
     EXPECT_HAS(LoadError(path, o), path + ":2:3: sphere(): $fn/$fa/$fs give ");
-    EXPECT_HAS(LoadError(path, o), "(SceneLimits::maxMeshVertices)");
+    EXPECT_HAS(LoadError(path, o), "limit maxMeshVertices = 10000000 exceeded");
     EXPECT_EQ(LoadError(path, {}), "");  // exact quadrics: no facets at all
   }
   // Fragments are clamped to 2^24 before the count (so the int conversion stays defined).

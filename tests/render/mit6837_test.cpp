@@ -209,16 +209,17 @@ TEST(Mit6837, Errors) {
   ExpectError("Camera { }", 1, 1, "expected OrthographicCamera, PerspectiveCamera");
   ExpectError("Group { numObjects 1 Cone { } }", 1, 22, "expected an object");
   ExpectError("Group { numObjects 1 Sphere { center 0 0 zero radius 1 } }", 1, 42,
-              "expected a number for center, found 'zero'");
+              "expected a number for center, found \"zero\"");
   ExpectError("Group { numObjects 1 Sphere { center 0 0 0 radius 1 }", 1, 1, "never closed");
   ExpectError("Group { numObjects 1 Sphere { center 0 0 0 radius", 1, 44, "unexpected end of file");
-  ExpectError("Group { numObjects 1 Sphere { center 0 0 0 radius -1 } }", 1, 22, "Sphere:");
+  ExpectError("Group { numObjects 1 Sphere { center 0 0 0 radius -1 } }", 1, 22,
+              "sphere: radius must be positive");
   ExpectError("Group { numObjects 1 TriangleMesh { obj_file missing.obj } }", 1, 46,
-              "cannot read the mesh");
+              "mesh file \"missing.obj\" not found");
   ExpectError("Group { numObjects 1 Transform { Scale 0 1 1 Sphere { center 0 0 0 radius 1 } } }",
-              1, 22, "Transform:");
+              1, 22, "the transform is singular");
   ExpectError("Group { numObjects 1 Triangle { vertex0 0 0 0 vertex1 1 1 1 vertex2 2 2 2 } }", 1,
-              22, "Triangle:");
+              22, "triangle: the vertices are collinear");
   ExpectError("Lights { numLights 1 SpotLight { } }", 1, 22, "expected DirectionalLight");
   ExpectError("OrthographicCamera { center 0 0 0 direction 0 0 1 up 0 1 0 }", 1, 1,
               "needs center, direction, up and size");

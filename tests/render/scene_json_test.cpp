@@ -104,7 +104,7 @@ TEST(SceneJson, SyntaxErrorHasLineAndColumn) {
 TEST(SceneJson, OverflowingNumberIsRejectedAtItsStart) {
   EXPECT_ERROR_AT("{\n  \"scene\": {\"sphere\": {\"radius\": 1e999}}\n}", "1e999", "out of range");
   EXPECT_ERROR_AT("{\"scene\": {\"sphere\": {\"center\": [0, -1e400, 0], \"radius\": 1}}}",
-                  "-1e400", "'-1e400'");
+                  "-1e400", "found \"-1e400\", which is out of range");
 }
 
 TEST(SceneJson, OffsetToLineColumn) {
@@ -170,35 +170,43 @@ TEST(SceneJson, MissingRequiredFields) {
 // ---- values
 // --------------------------------------------------------------------------------------
 
+// The primitives' constructors check their geometry; the reader reports their message at the
+// shape's body instead of repeating the checks field by field.
 TEST(SceneJson, NonPositiveRadii) {
-  EXPECT_ERROR_AT("{\"scene\": {\"sphere\": {\"radius\": -1}}}", "-1", "must be positive, got -1");
-  EXPECT_ERROR_AT("{\"scene\": {\"sphere\": {\"radius\": 0}}}", "0}", "must be positive, got 0");
+  EXPECT_ERROR_AT("{\"scene\": {\"sphere\": {\"radius\": -1}}}", "{\"radius\"",
+                  "sphere: radius must be positive");
+  EXPECT_ERROR_AT("{\"scene\": {\"sphere\": {\"radius\": 0}}}", "{\"radius\"",
+                  "sphere: radius must be positive");
   EXPECT_ERROR_AT(
-      "{\"scene\": {\"cylinder\": {\"p0\": [0,0,0], \"p1\": [0,0,1], \"radius\": -0.5}}}", "-0.5",
-      "\"radius\" must be positive");
+      "{\"scene\": {\"cylinder\": {\"p0\": [0,0,0], \"p1\": [0,0,1], \"radius\": -0.5}}}",
+      "{\"p0\"", "radii must be finite and not negative");
   EXPECT_ERROR_AT(
-      "{\"scene\": {\"cone\": {\"p0\": [0,0,0], \"p1\": [0,0,1], \"r0\": -1, \"r1\": 0}}}", "-1",
-      "\"r0\" must not be negative");
+      "{\"scene\": {\"cone\": {\"p0\": [0,0,0], \"p1\": [0,0,1], \"r0\": -1, \"r1\": 0}}}",
+      "{\"p0\"", "radii must be finite and not negative");
   EXPECT_ERROR_AT(
       "{\"scene\": {\"cone\": {\"p0\": [0,0,0], \"p1\": [0,0,1], \"r0\": 0, \"r1\": 0}}}",
-      "{\"p0\"", "both 0");
-  EXPECT_ERROR_AT("{\"scene\": {\"torus\": {\"major\": 1, \"minor\": 0}}}", "0}",
-                  "\"minor\" must be positive");
-  EXPECT_ERROR_AT("{\"scene\": {\"torus\": {\"major\": -2, \"minor\": 1}}}", "-2",
-                  "\"major\" must be positive");
+      "{\"p0\"", "at most one radius may be 0");
+  EXPECT_ERROR_AT("{\"scene\": {\"torus\": {\"major\": 1, \"minor\": 0}}}", "{\"major\"",
+                  "radii must be positive");
+  EXPECT_ERROR_AT("{\"scene\": {\"torus\": {\"major\": -2, \"minor\": 1}}}", "{\"major\"",
+                  "radii must be positive");
+  // The cylinder's own form: a negative height would flip it, so the format refuses it.
+  EXPECT_ERROR_AT("{\"scene\": {\"cylinder\": {\"height\": -1, \"radius\": 1}}}", "-1",
+                  "\"height\" must be positive");
 }
 
 TEST(SceneJson, DegenerateShapes) {
   EXPECT_ERROR_AT("{\"scene\":\n {\"box\": {\"min\": [0, 0, 0], \"max\": [1, 0, 1]}}}", "{\"min\"",
                   "degenerate box");
   EXPECT_ERROR_AT("{\"scene\": {\"box\": {\"min\": [2, 0, 0], \"max\": [1, 1, 1]}}}", "{\"min\"",
-                  "must be below \"max\"");
+                  "min must be below max");
   EXPECT_ERROR_AT("{\"scene\": {\"cylinder\": {\"p0\": [1,1,1], \"p1\": [1,1,1], \"radius\": 1}}}",
-                  "{\"p0\"", "same point");
-  EXPECT_ERROR_AT("{\"scene\": {\"triangle\": {\"vertices\": [[0,0,0], [1,1,1], [2,2,2]]}}}", "[[",
-                  "collinear");
-  EXPECT_ERROR_AT("{\"scene\": {\"halfspace\": {\"normal\": [0, 0, 0]}}}", "[0", "non-zero");
-  EXPECT_ERROR_AT("{\"scene\": {\"box\": {\"size\": [1, 0, 1]}}}", "[1", "positive on every axis");
+                  "{\"p0\"", "p0 and p1 must differ");
+  EXPECT_ERROR_AT("{\"scene\": {\"triangle\": {\"vertices\": [[0,0,0], [1,1,1], [2,2,2]]}}}",
+                  "{\"vertices\"", "collinear");
+  EXPECT_ERROR_AT("{\"scene\": {\"halfspace\": {\"normal\": [0, 0, 0]}}}", "{\"normal\"",
+                  "non-zero");
+  EXPECT_ERROR_AT("{\"scene\": {\"box\": {\"size\": [1, 0, 1]}}}", "{\"size\"", "degenerate box");
 }
 
 TEST(SceneJson, AlternativeFormsMayNotBeMixed) {
@@ -315,7 +323,8 @@ TEST(SceneJson, BadCameras) {
 TEST(SceneJson, ImageLimits) {
   const std::string tail = ", \"scene\": {\"union\": []}}";
   EXPECT_ERROR_AT("{\"image\": {\"width\": 100000}" + tail, "100000",
-                  "above the limit of 16384 (LoadOptions::limits.maxWidth)");
+                  "\"width\" is 100000: limit maxWidth = 16384 exceeded (raise with --limit "
+                  "maxWidth=...)");
   EXPECT_ERROR_AT("{\"image\": {\"samples\": 100000}" + tail, "100000", "maxSamples");
   EXPECT_ERROR_AT("{\"image\": {\"width\": 10.5}" + tail, "10.5", "whole number");
   EXPECT_EQ(ReadJsonScene("{\"image\": {\"width\": 10.0}" + tail, "t").width, 10);
@@ -327,8 +336,9 @@ TEST(SceneJson, ImageLimits) {
   small.limits.maxWidth = 100;
   small.limits.maxSamples = 8;
   EXPECT_NO_THROW(ReadJsonScene("{\"image\": {\"width\": 100, \"samples\": 8}" + tail, "t", small));
-  ExpectErrorAt("{\"image\": {\"width\": 101}" + tail, "101", "limit of 100", small);
-  ExpectErrorAt("{\"image\": {\"samples\": 9}" + tail, "9", "limit of 8", small);
+  ExpectErrorAt("{\"image\": {\"width\": 101}" + tail, "101", "limit maxWidth = 100 exceeded",
+                small);
+  ExpectErrorAt("{\"image\": {\"samples\": 9}" + tail, "9", "limit maxSamples = 8 exceeded", small);
 }
 
 TEST(SceneJson, NestingAndNodeLimits) {

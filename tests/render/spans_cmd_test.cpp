@@ -113,7 +113,8 @@ void ExpectRayError(const std::string& rays, int line, int column, const std::st
 }
 
 TEST(SpansProtocol, MalformedLinesNameLineAndColumn) {
-  ExpectRayError("0 0 -5 0 0 1\n# c\n\n1 2 3 4 x 6\n", 4, 9, "expected a number for dy, got \"x\"");
+  ExpectRayError("0 0 -5 0 0 1\n# c\n\n1 2 3 4 x 6\n", 4, 9,
+                 "expected a number for dy, found \"x\"");
   ExpectRayError("1 2 3\n", 1, 6, "expected 6 numbers");
   ExpectRayError("1 2 3 4 5 6 7\n", 1, 13, "expected the end of the line");
   ExpectRayError("1 2 3 nan 0 0\n", 1, 7, "finite");
@@ -234,7 +235,7 @@ TEST_F(SpansCommand, BadSceneExitsTwoWithItsLine) {
   const RunResult r = Run(Data("bad_radius.json"), "0 0 -5 0 0 1\n");
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.out, "");
-  EXPECT_NE(r.err.find("bad_radius.json:5:50: \"radius\" must be positive"), std::string::npos)
+  EXPECT_NE(r.err.find("bad_radius.json:5:17: sphere: radius must be positive"), std::string::npos)
       << r.err;
   const RunResult m = Run(Data("missing_mesh.json"), "");
   EXPECT_EQ(m.status, 2);
