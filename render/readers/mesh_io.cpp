@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -31,7 +32,14 @@ constexpr LexerOptions kStlLexer{};
 // The shared part of the mesh parsers: the limits, vertices and polygons.
 class Parser {
  public:
-  Parser(std::string name, const MeshLimits& limits) : name_(std::move(name)), limits_(limits) {}
+  Parser(std::string name, const MeshLimits& limits, std::vector<Warning>* warnings)
+      : name_(std::move(name)), limits_(limits), warnings_(warnings) {}
+
+  // Something the file holds that is read but not rendered, said once per kind.
+  void NotRendered(const SourceLoc& where, const std::string& what, const std::string& why) {
+    if (!warnings_ || !warned_.insert(what).second) return;
+    warnings_->push_back(Warning{where, what + " is not rendered yet: " + why});
+  }
 
   [[noreturn]] void Fail(int line, int column, const std::string& message) const {
     throw InputError(name_, line, column, message);
@@ -57,6 +65,8 @@ class Parser {
  private:
   std::string name_;
   MeshLimits limits_;
+  std::vector<Warning>* warnings_;
+  std::set<std::string> warned_;
   PolygonTriangulator triangulator_;
 };
 
@@ -76,7 +86,11 @@ PolyMesh ParseObj(std::string_view data, Parser& p) {
     if (tok.empty()) continue;
     const std::string_view kw = tok[0].text;
     if (kw == "v") {
-      // x y z, then an optional w or vertex colour, which cannot change a solid's surface.
+      // x y z, then an optional w (a weight of rational curves, which polygons do not have) or
+      // a vertex colour (r g b, an extension).
+      if (tok.size() >= 7)
+        p.NotRendered(in.Loc(tok[4]), "an OBJ vertex colour",
+                      "the scene's material colours the mesh");
       if (tok.size() < 4)
         throw InputError(in.After(tok.back()), "expected three coordinates after 'v'");
       Vec3 v;
@@ -105,9 +119,18 @@ PolyMesh ParseObj(std::string_view data, Parser& p) {
         poly.push_back(uint32_t(resolved));
       }
       p.AddPolygon(m, poly, in.Loc(tok[0]));
+    } else if (kw == "vn" || kw == "s") {
+      p.NotRendered(in.Loc(tok[0]), "OBJ '" + std::string(kw) + "'",
+                    "meshes are shaded with their faces' own normals");
+    } else if (kw == "usemtl" || kw == "mtllib") {
+      p.NotRendered(in.Loc(tok[0]), "OBJ '" + std::string(kw) + "'",
+                    "the scene's material colours the mesh");
+    } else if (kw != "vt" && kw != "g" && kw != "o" && kw != "l" && kw != "p") {
+      // vt (texture coordinates, for textures that only a material file could bring), g and o
+      // (names), l and p (lines and points: no area for a ray to hit) cannot change the image.
+      p.NotRendered(in.Loc(tok[0]), "OBJ '" + std::string(kw) + "'",
+                    "csgrt reads the v and f lines of an OBJ file only");
     }
-    // vt, vn, g, o, s, usemtl, mtllib, l, p, ...: not the surface of a solid (mit6837.md and
-    // the README say so).
   }
   return m;
 }
@@ -130,6 +153,12 @@ PolyMesh ParseOff(std::string_view data, Parser& p) {
   if (h.size() >= 3 && h.substr(h.size() - 3) == "OFF") {
     if (h.find_first_not_of("STCN") != h.size() - 3)
       in.Fail(tok[0], "unsupported OFF variant " + Quote(h));
+    if (h.find('C') != std::string_view::npos)
+      p.NotRendered(in.Loc(tok[0]), "OFF vertex colours (" + std::string(h) + ")",
+                    "the scene's material colours the mesh");
+    if (h.find('N') != std::string_view::npos)
+      p.NotRendered(in.Loc(tok[0]), "OFF vertex normals (" + std::string(h) + ")",
+                    "meshes are shaded with their faces' own normals");
     if (tok.size() == 1)
       nextNonEmpty("the vertex, face and edge counts");
     else
@@ -166,7 +195,9 @@ PolyMesh ParseOff(std::string_view data, Parser& p) {
                             std::to_string(nv) + " vertices)");
       poly.push_back(uint32_t(idx));
     }
-    // Anything after the indices is a face colour, which the scene's material overrides.
+    if (tok.size() > n + 1)
+      p.NotRendered(in.Loc(tok[n + 1]), "OFF face colours",
+                    "the scene's material colours the mesh");
     p.AddPolygon(m, poly, in.Loc(tok[0]));
   }
   return m;
@@ -265,7 +296,7 @@ float ReadF32(const unsigned char* b) {
   return f;
 }
 
-PolyMesh ParseStlBinary(std::string_view data, const Parser& p) {
+PolyMesh ParseStlBinary(std::string_view data, Parser& p) {
   auto fail = [&](size_t offset, const std::string& msg) {
     p.Fail(0, 0, "binary STL, byte " + std::to_string(offset) + ": " + msg);
   };
@@ -304,6 +335,10 @@ PolyMesh ParseStlBinary(std::string_view data, const Parser& p) {
       }
       tri[v] = merge.Add(x, SourceLoc{p.name()});
     }
+    // The attribute bytes are 0 by the format; a few programs keep a face colour there.
+    if (b[base + 48] != 0 || b[base + 49] != 0)
+      p.NotRendered(SourceLoc{p.name()}, "binary STL attribute bytes (face colours)",
+                    "the scene's material colours the mesh");
     m.triangles.push_back(tri);
   }
   return m;
@@ -334,8 +369,8 @@ MeshFormat MeshFormatFromPath(const std::string& path) {
 }
 
 PolyMesh ParseMesh(std::string_view data, MeshFormat format, const std::string& name,
-                   const MeshLimits& limits) {
-  Parser p(name, limits);
+                   const MeshLimits& limits, std::vector<Warning>* warnings) {
+  Parser p(name, limits, warnings);
   PolyMesh m;
   switch (format) {
     case MeshFormat::kObj:
@@ -352,7 +387,8 @@ PolyMesh ParseMesh(std::string_view data, MeshFormat format, const std::string& 
   return m;
 }
 
-PolyMesh LoadMesh(const std::string& path, const MeshLimits& limits) {
+PolyMesh LoadMesh(const std::string& path, const MeshLimits& limits,
+                  std::vector<Warning>* warnings) {
   const MeshFormat format = MeshFormatFromPath(path);
   std::ifstream f(path, std::ios::binary);
   if (!f)
@@ -367,11 +403,12 @@ PolyMesh LoadMesh(const std::string& path, const MeshLimits& limits) {
     data.append(buf, static_cast<size_t>(f.gcount()));
   }
   if (f.bad()) throw InputError(path, 0, 0, "cannot read the file");
-  return ParseMesh(data, format, path, limits);
+  return ParseMesh(data, format, path, limits, warnings);
 }
 
-std::shared_ptr<Mesh> LoadSolidMesh(const std::string& path, const MeshLimits& limits) {
-  PolyMesh m = LoadMesh(path, limits);
+std::shared_ptr<Mesh> LoadSolidMesh(const std::string& path, const MeshLimits& limits,
+                                    std::vector<Warning>* warnings) {
+  PolyMesh m = LoadMesh(path, limits, warnings);
   try {
     return std::make_shared<Mesh>(std::move(m));
   } catch (const std::invalid_argument& e) {

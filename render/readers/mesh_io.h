@@ -17,6 +17,7 @@
 #include "primitives/mesh.h"
 #include "primitives/polymesh.h"
 #include "render/readers/limits.h"  // MeshLimits
+#include "render/scene.h"           // Warning
 
 namespace csgrt {
 
@@ -29,14 +30,18 @@ MeshFormat MeshFormatFromPath(const std::string& path);
 // 1-based, negative = relative indices, v/vt/vn forms), other lines ignored. OFF: optional
 // [C|N|ST...]OFF header, # comments, polygon faces. STL: ASCII or binary (told apart by size),
 // identical vertices merged exactly so the result is indexed (and closed if the solid is).
-PolyMesh LoadMesh(const std::string& path, const MeshLimits& limits = {});
+// `warnings`, when given, receives what the file holds that csgrt reads but does not render
+// (normals, colours, materials: mit6837.md lists them), once per kind.
+PolyMesh LoadMesh(const std::string& path, const MeshLimits& limits = {},
+                  std::vector<Warning>* warnings = nullptr);
 // The same from bytes in memory; `name` is the file name used in errors.
 PolyMesh ParseMesh(std::string_view data, MeshFormat format, const std::string& name,
-                   const MeshLimits& limits = {});
+                   const MeshLimits& limits = {}, std::vector<Warning>* warnings = nullptr);
 
 // LoadMesh and then Mesh validation (closed, oriented): a mesh that is open, non-manifold or
 // otherwise not a solid is reported as an InputError on the file.
-std::shared_ptr<Mesh> LoadSolidMesh(const std::string& path, const MeshLimits& limits = {});
+std::shared_ptr<Mesh> LoadSolidMesh(const std::string& path, const MeshLimits& limits = {},
+                                    std::vector<Warning>* warnings = nullptr);
 
 // Writers (full double precision for OBJ/OFF/ASCII STL; binary STL stores float).
 void WriteObj(const PolyMesh& mesh, std::ostream& out);

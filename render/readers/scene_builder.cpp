@@ -100,7 +100,7 @@ std::string SceneBuilder::MeshPath(const std::string& name, const SourceLoc& whe
 PolyMesh SceneBuilder::ReadMesh(const std::string& name, const SourceLoc& where) {
   const std::string path = MeshPath(name, where);
   try {
-    return LoadMesh(path, MeshLimitsOf(limits_));
+    return LoadMesh(path, MeshLimitsOf(limits_), &meshWarnings_);
   } catch (const InputError& e) {
     MeshFailed(e, where);
   }
@@ -109,7 +109,7 @@ PolyMesh SceneBuilder::ReadMesh(const std::string& name, const SourceLoc& where)
 std::shared_ptr<Mesh> SceneBuilder::ReadSolidMesh(const std::string& name, const SourceLoc& where) {
   const std::string path = MeshPath(name, where);
   try {
-    return LoadSolidMesh(path, MeshLimitsOf(limits_));
+    return LoadSolidMesh(path, MeshLimitsOf(limits_), &meshWarnings_);
   } catch (const InputError& e) {
     MeshFailed(e, where);
   }
@@ -125,8 +125,19 @@ NodePtr SceneBuilder::SolidMesh(PolyMesh mesh, const SourceLoc& where, std::stri
 
 void SceneBuilder::NotRendered(const SourceLoc& where, std::string_view field,
                                const std::string& why) {
-  if (!warned_.emplace(field).second) return;
-  scene_.warnings.push_back(Warning{where, std::string(field) + " is not rendered yet: " + why});
+  Add(Warning{where, std::string(field) + " is not rendered yet: " + why});
+}
+
+void SceneBuilder::Add(Warning w) {
+  // Once per file and field: the message up to its reason names the field.
+  const std::string key = w.where.file + '\n' + w.message.substr(0, w.message.find(':'));
+  if (warned_.insert(key).second) scene_.warnings.push_back(std::move(w));
+}
+
+Scene SceneBuilder::Finish() {
+  for (Warning& w : meshWarnings_) Add(std::move(w));
+  meshWarnings_.clear();
+  return std::move(scene_);
 }
 
 }  // namespace csgrt

@@ -94,7 +94,8 @@ class SceneBuilder {
   // Says once per `field` and file that it is read but not rendered; later uses stay silent.
   void NotRendered(const SourceLoc& where, std::string_view field, const std::string& why);
 
-  Scene Finish() { return std::move(scene_); }
+  // The scene, with the warnings of the mesh files it read.
+  Scene Finish();
 
  private:
   // The file `name` (at `where`) stands for; an InputError at `where` if it is not there.
@@ -105,7 +106,9 @@ class SceneBuilder {
   SceneLimits limits_;
   size_t nodes_ = 0;
   std::unordered_map<std::string, int> materialByName_;
-  std::set<std::string, std::less<>> warned_;
+  void Add(Warning w);
+  std::set<std::string> warned_;  // file and field of each warning given
+  std::vector<Warning> meshWarnings_;
 };
 
 }  // namespace csgrt
