@@ -125,10 +125,8 @@ Scene LoadOpenScadScadFile(const std::string& path, OpenScadFacets facets,
                      "openscad could not convert the model" + (why.empty() ? "" : ": " + why));
   }
   const std::string text = ReadAll(csg.path());
-  if (text.size() > limits.maxFileBytes)
-    throw InputError(path, 0, 0,
-                     "the converted .csg is larger than the limit of " +
-                         std::to_string(limits.maxFileBytes) + " bytes");
+  CheckLimit(text.size(), limits.maxFileBytes, "maxFileBytes", SourceLoc{path},
+             "the converted .csg is too large");
   Scene scene = ReadOpenScadCsg(text, path + " (as .csg)", facets, limits);
   scene.path = path;
   return scene;

@@ -24,10 +24,11 @@
 //     +y; "fov" defaults to 40, "size" to 5. Without a camera the renderer frames the scene.
 //   - point lights: "intensity" defaults to 1; "attenuation": [constant, linear, quadratic]
 //     (default [0, 0, 1], the 1/r^2 falloff). Directional lights: "color" defaults to 1.
-//   - materials: "specular" (default 0) and "shininess" (default 0) for Phong highlights.
+//   - materials: "specular" (default 0) and "shininess" (default 0), read for Phong highlights
+//     that the shader does not draw yet: the scene builder warns once per file.
 //
-// Limits (render/readers/scene_load.h, SceneLimits): file size, nesting depth, node count, image
-// width, height, pixel count and samples per pixel.
+// Shapes are rows of one table (kShapes below). Limits (render/readers/limits.h): file size,
+// nesting depth, value and node counts, image width, height, pixel count, samples per pixel.
 #include "render/readers/scene_json.h"
 
 #include <algorithm>

@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "csg/base/input_error.h"
+#include "render/readers/lexer.h"
 #include "render/readers/mit6837.h"
 #include "render/readers/numbers.h"
 #include "render/readers/openscad_csg.h"
@@ -20,23 +21,12 @@ namespace {
 
 // True when the first thing after whitespace and comments is '{'.
 bool LooksLikeJson(std::string_view t) {
-  size_t i = 0;
-  while (i < t.size()) {
-    const char c = t[i];
-    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
-      ++i;
-    } else if (t.compare(i, 2, "//") == 0) {
-      i = t.find('\n', i);
-      if (i == std::string_view::npos) return false;
-    } else if (t.compare(i, 2, "/*") == 0) {
-      i = t.find("*/", i + 2);
-      if (i == std::string_view::npos) return false;
-      i += 2;
-    } else {
-      return c == '{';
-    }
+  Lexer lex(t, "", LexerOptions{.punctuation = "{", .cComments = true});
+  try {
+    return lex.Next().Is("{");
+  } catch (const InputError&) {
+    return false;  // an unterminated comment
   }
-  return false;
 }
 
 std::string DetectFormat(const std::string& path, const std::string& text) {

@@ -1,5 +1,5 @@
-// Every input limit (render/readers/scene_load.h SceneLimits, render/readers/mesh_io.h MeshLimits)
-// stops a file that exceeds it with a message naming the limit, for every reader that has it;
+// Every input limit (render/readers/limits.h: SceneLimits, MeshLimits) stops a file that exceeds
+// it with the limit's one message naming it, for every reader that has it;
 // and every reader's error comes out of the csgrt command as FILE:LINE:COL: message, status 2.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
