@@ -133,8 +133,8 @@ class Parser {
     const double x = Number(what), y = Number(what), z = Number(what);
     return Vec3(x, y, z);
   }
-  void CheckDepth(size_t depth, const Token& t) const { builder_.CheckDepth(depth, Origin(t)); }
-  void Count(const Token& t) { builder_.CountNode(Origin(t)); }
+  void CheckDepth(size_t depth, const Token& t) const { builder_.CheckDepth(depth, t.line, t.col); }
+  void Count(const Token& t) { builder_.CountNode(t.line, t.col); }
   // A field csgrt reads but does not render yet (the format document lists them).
   void NotRendered(const Token& k, const std::string& why) {
     builder_.NotRendered(Origin(k), k.text, why);

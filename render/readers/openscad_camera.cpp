@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "render/readers/numbers.h"
+
 namespace csgrt {
 
 namespace {
@@ -46,9 +48,8 @@ std::vector<double> ParseOpenScadCamera(const std::string& text) {
     const size_t comma = text.find(',', i);
     const std::string part =
         text.substr(i, comma == std::string::npos ? std::string::npos : comma - i);
-    char* end = nullptr;
-    const double x = std::strtod(part.c_str(), &end);
-    if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(x))
+    double x = 0;
+    if (ScanNumber(part, &x) != NumberStatus::kOk)
       throw std::invalid_argument("--camera needs numbers separated by commas, not \"" + text +
                                   "\"");
     v.push_back(x);

@@ -156,9 +156,7 @@ class Parser {
     if (!IsPunct(p)) Fail(std::string("expected '") + p + "' " + context);
     Advance();
   }
-  void CheckDepth(size_t depth) const {
-    builder_.CheckDepth(depth, SourceLoc{path_, tok_.line, tok_.col});
-  }
+  void CheckDepth(size_t depth) const { builder_.CheckDepth(depth, tok_.line, tok_.col); }
 
   Statement ParseStatement(size_t depth) {
     CheckDepth(depth);
@@ -562,7 +560,7 @@ class Builder {
     throw InputError(path_, s.line, s.col, what);
   }
 
-  void Count(const Statement& s) { builder_.CountNode(Origin(s.line, s.col)); }
+  void Count(const Statement& s) { builder_.CountNode(s.line, s.col); }
 
   // A leaf built at the statement; its constructor's errors are located there.
   template <class P, class... A>

@@ -13,14 +13,13 @@ SceneBuilder::SceneBuilder(const std::string& path, std::string format, const Sc
   scene_.format = std::move(format);
 }
 
-void SceneBuilder::CountNode(const SourceLoc& where) {
-  if (++nodes_ > limits_.maxNodes)
-    ThrowLimitExceeded(where, "the scene has too many shapes and operators", "maxNodes",
-                       limits_.maxNodes);
+void SceneBuilder::TooManyNodes(const SourceLoc& where) const {
+  ThrowLimitExceeded(where, "the scene has too many shapes and operators", "maxNodes",
+                     limits_.maxNodes);
 }
 
-void SceneBuilder::CheckDepth(size_t depth, const SourceLoc& where) {
-  CheckLimit(depth, limits_.maxDepth, "maxDepth", where, "the scene is nested too deeply");
+void SceneBuilder::TooDeep(const SourceLoc& where) const {
+  ThrowLimitExceeded(where, "the scene is nested too deeply", "maxDepth", limits_.maxDepth);
 }
 
 void SceneBuilder::CheckMeshSize(uint64_t vertices, uint64_t triangles, const SourceLoc& where,

@@ -42,8 +42,20 @@ class SceneBuilder {
   SourceLoc Loc(int line, int column) const { return SourceLoc{scene_.path, line, column}; }
 
   // ---- limits: each throws the limit's one message at `where` ----
-  void CountNode(const SourceLoc& where);                 // maxNodes
-  void CheckDepth(size_t depth, const SourceLoc& where);  // maxDepth
+  void CountNode(const SourceLoc& where) {  // maxNodes
+    if (++nodes_ > limits_.maxNodes) TooManyNodes(where);
+  }
+  void CheckDepth(size_t depth, const SourceLoc& where) const {  // maxDepth
+    if (depth > limits_.maxDepth) TooDeep(where);
+  }
+  // The same at a line and column of the scene file: the location is made only for the error,
+  // which keeps the recursive readers' frames small and a node's count free of allocation.
+  void CountNode(int line, int column) {
+    if (++nodes_ > limits_.maxNodes) TooManyNodes(Loc(line, column));
+  }
+  void CheckDepth(size_t depth, int line, int column) const {
+    if (depth > limits_.maxDepth) TooDeep(Loc(line, column));
+  }
   // A mesh of this size (a polyhedron, a tessellation) before it is allocated.
   void CheckMeshSize(uint64_t vertices, uint64_t triangles, const SourceLoc& where,
                      std::string_view what) const;
@@ -98,6 +110,8 @@ class SceneBuilder {
   Scene Finish();
 
  private:
+  [[noreturn]] void TooManyNodes(const SourceLoc& where) const;
+  [[noreturn]] void TooDeep(const SourceLoc& where) const;
   // The file `name` (at `where`) stands for; an InputError at `where` if it is not there.
   std::string MeshPath(const std::string& name, const SourceLoc& where) const;
   [[noreturn]] static void MeshFailed(const InputError& e, const SourceLoc& where);
