@@ -1,5 +1,7 @@
 #include "render/readers/lexer.h"
 
+#include <charconv>
+
 #include "csg/base/input_error.h"
 #include "render/readers/numbers.h"
 
@@ -11,7 +13,14 @@ bool IsAlpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); 
 }  // namespace
 
 Lexer::Lexer(std::string_view text, std::string file, LexerOptions options, int firstLine)
-    : text_(text), file_(std::move(file)), options_(options), line_(firstLine) {}
+    : text_(text), file_(std::move(file)), options_(options), line_(firstLine) {
+  for (char c : {' ', '\t', '\r', '\v', '\f', '\n'})
+    class_[static_cast<unsigned char>(c)] |= kBlank;
+  for (char c : options_.punctuation) class_[static_cast<unsigned char>(c)] |= kPunct;
+  if (options_.lineComment)
+    class_[static_cast<unsigned char>(options_.lineComment)] |= kLineComment;
+  if (options_.cComments) class_[static_cast<unsigned char>('/')] |= kSlash;
+}
 
 void Lexer::Advance(size_t n) {
   for (const size_t end = i_ + n; i_ < end; ++i_)
@@ -24,6 +33,7 @@ void Lexer::Advance(size_t n) {
 void Lexer::SkipBlank(bool stopAtNewline) {
   while (i_ < text_.size()) {
     const char c = text_[i_];
+    if (!Class(c)) return;  // the common case: a token starts here
     if (c == '\n') {
       if (stopAtNewline) return;
       Advance(1);
@@ -51,6 +61,10 @@ bool Lexer::AtEnd() {
 
 Token Lexer::Next() {
   SkipBlank(false);
+  return Scan();
+}
+
+Token Lexer::Scan() {
   Token tok;
   tok.line = line_;
   tok.column = Column(i_);
@@ -65,9 +79,9 @@ Token Lexer::Next() {
     tok.kind = TokenKind::kPunct;
   } else {
     tok.kind = TokenKind::kWord;
-    while (j < text_.size() && !IsBlank(text_[j]) && !IsPunct(text_[j]) &&
-           !(options_.lineComment && text_[j] == options_.lineComment))
-      ++j;
+    // A word ends at a blank, punctuation or the line-comment character ('/' may stand in a
+    // word: it starts a comment only at a token's start).
+    while (j < text_.size() && !(Class(text_[j]) & (kBlank | kPunct | kLineComment))) ++j;
   }
   tok.text = text_.substr(i_, j - i_);
   i_ = j;
@@ -95,13 +109,7 @@ void Lexer::LexCToken(Token& tok) {
     for (;;) {
       if (j >= text_.size() || text_[j] == '\n') Fail(tok, "unterminated string");
       if (text_[j] == '"') break;
-      if (text_[j] == '\\' && j + 1 < text_.size()) {
-        const char e = text_[j + 1];
-        tok.str += e == 'n' ? '\n' : e == 't' ? '\t' : e;
-        j += 2;
-      } else {
-        tok.str += text_[j++];
-      }
+      j += text_[j] == '\\' && j + 1 < text_.size() ? 2 : 1;
     }
     ++j;
     tok.kind = TokenKind::kString;
@@ -119,15 +127,29 @@ bool Lexer::NextLine(std::vector<Token>& out) {
   if (i_ >= text_.size()) return false;
   lastLine_ = line_;
   for (;;) {
-    SkipBlank(true);
+    if (i_ < text_.size() && Class(text_[i_])) SkipBlank(true);
     if (i_ >= text_.size()) break;
     if (text_[i_] == '\n') {
       Advance(1);
       break;
     }
-    out.push_back(Next());
+    out.push_back(Scan());
   }
   return true;
+}
+
+std::string Lexer::StringValue(const Token& t) {
+  std::string s;
+  const std::string_view body = t.text.substr(1, t.text.size() - 2);  // without the quotes
+  for (size_t j = 0; j < body.size(); ++j) {
+    if (body[j] == '\\' && j + 1 < body.size()) {
+      const char e = body[++j];
+      s += e == 'n' ? '\n' : e == 't' ? '\t' : e;
+    } else {
+      s += body[j];
+    }
+  }
+  return s;
 }
 
 void Lexer::SkipLine() {
@@ -138,11 +160,19 @@ void Lexer::Fail(const Token& t, const std::string& message) const {
   throw InputError(Loc(t), message);
 }
 
+// The location (a copy of the file name) is made only when the number is refused: a mesh file
+// has millions of numbers.
 double Lexer::Number(const Token& t, std::string_view what) const {
+  double v;
+  if (ScanNumber(t.text, &v) == NumberStatus::kOk) return v;
   return ParseNumber(t.text, Loc(t), what);
 }
 
 uint64_t Lexer::Count(const Token& t, std::string_view what, uint64_t max) const {
+  uint64_t v = 0;
+  const auto r = std::from_chars(t.text.data(), t.text.data() + t.text.size(), v);
+  if (!t.text.empty() && r.ec == std::errc() && r.ptr == t.text.data() + t.text.size() && v <= max)
+    return v;
   return ParseCount(t.text, Loc(t), what, max);
 }
 

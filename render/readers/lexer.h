@@ -37,8 +37,7 @@ enum class TokenKind { kWord, kIdent, kNumber, kString, kPunct, kEnd };
 
 struct Token {
   TokenKind kind = TokenKind::kEnd;
-  std::string_view text;  // as written (a string's contents are in `str`)
-  std::string str;        // kString: the contents, escapes resolved
+  std::string_view text;  // as written (a string with its quotes: Lexer::StringValue)
   int line = 0, column = 0;
   bool Is(std::string_view s) const { return kind != TokenKind::kEnd && text == s; }
 };
@@ -47,6 +46,13 @@ class Lexer {
  public:
   // `file` names the text in locations; `firstLine` numbers its first line.
   Lexer(std::string_view text, std::string file, LexerOptions options, int firstLine = 1);
+
+  // Starts over on another text of the same file (the ray protocol reads line by line).
+  void Reset(std::string_view text, int firstLine) {
+    text_ = text;
+    i_ = lineStart_ = 0;
+    line_ = firstLine;
+  }
 
   // The next token; kEnd (placed after the last one) at the end of the text.
   Token Next();
@@ -64,6 +70,8 @@ class Lexer {
   [[noreturn]] void Fail(const Token& t, const std::string& message) const;
   // The token as a finite number (render/readers/numbers.h), or an InputError at it.
   double Number(const Token& t, std::string_view what) const;
+  // A kString token's contents, escapes resolved.
+  static std::string StringValue(const Token& t);
   // The token as a whole number in [0, max].
   uint64_t Count(const Token& t, std::string_view what, uint64_t max = UINT64_MAX) const;
 
@@ -75,14 +83,17 @@ class Lexer {
   bool AtEnd();
 
  private:
-  bool IsBlank(char c) const {
-    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f' || c == '\n';
-  }
-  bool IsPunct(char c) const { return options_.punctuation.find(c) != std::string_view::npos; }
+  // Character classes, looked up once per character (a mesh file has hundreds of millions).
+  enum : uint8_t { kBlank = 1, kPunct = 2, kLineComment = 4, kSlash = 8 };
+  uint8_t Class(char c) const { return class_[static_cast<unsigned char>(c)]; }
+  bool IsBlank(char c) const { return Class(c) & kBlank; }
+  bool IsPunct(char c) const { return Class(c) & kPunct; }
   int Column(size_t at) const { return static_cast<int>(at - lineStart_) + 1; }
   void Advance(size_t n);
   // Skips blanks (not '\n' when stopAtNewline) and comments.
   void SkipBlank(bool stopAtNewline);
+  // The token at i_ (blanks and comments already skipped).
+  Token Scan();
   void LexCToken(Token& tok);
 
   std::string_view text_;
@@ -92,6 +103,7 @@ class Lexer {
   size_t lineStart_ = 0;
   int line_;
   int lastLine_ = 0;
+  uint8_t class_[256] = {};
 };
 
 }  // namespace csgrt

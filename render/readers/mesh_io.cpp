@@ -35,27 +35,35 @@ class Parser {
   Parser(std::string name, const MeshLimits& limits, std::vector<Warning>* warnings)
       : name_(std::move(name)), limits_(limits), warnings_(warnings) {}
 
-  // Something the file holds that is read but not rendered, said once per kind.
-  void NotRendered(const SourceLoc& where, const std::string& what, const std::string& why) {
-    if (!warnings_ || !warned_.insert(what).second) return;
-    warnings_->push_back(Warning{where, what + " is not rendered yet: " + why});
-  }
-
   [[noreturn]] void Fail(int line, int column, const std::string& message) const {
     throw InputError(name_, line, column, message);
   }
 
-  void AddVertex(PolyMesh& m, const Vec3& v, const SourceLoc& where) const {
-    CheckLimit(m.vertices.size() + 1, limits_.maxVertices, "maxMeshVertices", where,
-               "too many vertices");
+  // Something the file holds that is read but not rendered, said once per kind (`key`); the
+  // warning is made only the first time.
+  template <class F>
+  void NotRendered(std::string_view key, int line, int column, F&& what, std::string_view why) {
+    if (!warnings_ || warned_.find(key) != warned_.end()) return;
+    warned_.emplace(key);
+    warnings_->push_back(
+        Warning{SourceLoc{name_, line, column},
+                std::string(what()) + " is not rendered yet: " + std::string(why)});
+  }
+
+  void AddVertex(PolyMesh& m, const Vec3& v, int line, int column) const {
+    if (m.vertices.size() >= limits_.maxVertices)
+      ThrowLimitExceeded(SourceLoc{name_, line, column}, "too many vertices", "maxMeshVertices",
+                         limits_.maxVertices);
     m.vertices.push_back(v);
   }
-  void CheckTriangles(uint64_t n, const SourceLoc& where) const {
-    CheckLimit(n, limits_.maxTriangles, "maxMeshTriangles", where, "too many triangles");
+  void CheckTriangles(uint64_t n, int line, int column) const {
+    if (n > limits_.maxTriangles)
+      ThrowLimitExceeded(SourceLoc{name_, line, column}, "too many triangles", "maxMeshTriangles",
+                         limits_.maxTriangles);
   }
   // A polygon given by vertex indices, ear-clipped (right for concave faces).
-  void AddPolygon(PolyMesh& m, const std::vector<uint32_t>& poly, const SourceLoc& where) {
-    CheckTriangles(m.triangles.size() + TriangleCount(poly.size()), where);
+  void AddPolygon(PolyMesh& m, const std::vector<uint32_t>& poly, const Token& at) {
+    CheckTriangles(m.triangles.size() + TriangleCount(poly.size()), at.line, at.column);
     triangulator_.Triangulate(m.vertices, poly, m.triangles);
   }
 
@@ -66,7 +74,7 @@ class Parser {
   std::string name_;
   MeshLimits limits_;
   std::vector<Warning>* warnings_;
-  std::set<std::string> warned_;
+  std::set<std::string, std::less<>> warned_;
   PolygonTriangulator triangulator_;
 };
 
@@ -85,17 +93,19 @@ PolyMesh ParseObj(std::string_view data, Parser& p) {
   while (in.NextLine(tok)) {
     if (tok.empty()) continue;
     const std::string_view kw = tok[0].text;
+    const auto objKeyword = [&] { return "OBJ '" + std::string(kw) + "'"; };
     if (kw == "v") {
       // x y z, then an optional w (a weight of rational curves, which polygons do not have) or
       // a vertex colour (r g b, an extension).
       if (tok.size() >= 7)
-        p.NotRendered(in.Loc(tok[4]), "an OBJ vertex colour",
-                      "the scene's material colours the mesh");
+        p.NotRendered(
+            "v colour", tok[4].line, tok[4].column, [] { return "an OBJ vertex colour"; },
+            "the scene's material colours the mesh");
       if (tok.size() < 4)
         throw InputError(in.After(tok.back()), "expected three coordinates after 'v'");
       Vec3 v;
       for (int k = 0; k < 3; ++k) v[k] = in.Number(tok[1 + k], "a vertex coordinate");
-      p.AddVertex(m, v, in.Loc(tok[0]));
+      p.AddVertex(m, v, tok[0].line, tok[0].column);
     } else if (kw == "f") {
       if (tok.size() < 4)
         throw InputError(in.After(tok.back()), "expected at least three vertices after 'f'");
@@ -118,17 +128,17 @@ PolyMesh ParseObj(std::string_view data, Parser& p) {
                          std::to_string(n) + " vertices defined so far)");
         poly.push_back(uint32_t(resolved));
       }
-      p.AddPolygon(m, poly, in.Loc(tok[0]));
+      p.AddPolygon(m, poly, tok[0]);
     } else if (kw == "vn" || kw == "s") {
-      p.NotRendered(in.Loc(tok[0]), "OBJ '" + std::string(kw) + "'",
+      p.NotRendered(kw, tok[0].line, tok[0].column, objKeyword,
                     "meshes are shaded with their faces' own normals");
     } else if (kw == "usemtl" || kw == "mtllib") {
-      p.NotRendered(in.Loc(tok[0]), "OBJ '" + std::string(kw) + "'",
+      p.NotRendered(kw, tok[0].line, tok[0].column, objKeyword,
                     "the scene's material colours the mesh");
     } else if (kw != "vt" && kw != "g" && kw != "o" && kw != "l" && kw != "p") {
       // vt (texture coordinates, for textures that only a material file could bring), g and o
       // (names), l and p (lines and points: no area for a ray to hit) cannot change the image.
-      p.NotRendered(in.Loc(tok[0]), "OBJ '" + std::string(kw) + "'",
+      p.NotRendered(kw, tok[0].line, tok[0].column, objKeyword,
                     "csgrt reads the v and f lines of an OBJ file only");
     }
   }
@@ -154,11 +164,15 @@ PolyMesh ParseOff(std::string_view data, Parser& p) {
     if (h.find_first_not_of("STCN") != h.size() - 3)
       in.Fail(tok[0], "unsupported OFF variant " + Quote(h));
     if (h.find('C') != std::string_view::npos)
-      p.NotRendered(in.Loc(tok[0]), "OFF vertex colours (" + std::string(h) + ")",
-                    "the scene's material colours the mesh");
+      p.NotRendered(
+          "C", tok[0].line, tok[0].column,
+          [&] { return "OFF vertex colours (" + std::string(h) + ")"; },
+          "the scene's material colours the mesh");
     if (h.find('N') != std::string_view::npos)
-      p.NotRendered(in.Loc(tok[0]), "OFF vertex normals (" + std::string(h) + ")",
-                    "meshes are shaded with their faces' own normals");
+      p.NotRendered(
+          "N", tok[0].line, tok[0].column,
+          [&] { return "OFF vertex normals (" + std::string(h) + ")"; },
+          "meshes are shaded with their faces' own normals");
     if (tok.size() == 1)
       nextNonEmpty("the vertex, face and edge counts");
     else
@@ -169,14 +183,14 @@ PolyMesh ParseOff(std::string_view data, Parser& p) {
   const uint64_t nf = in.Count(tok[1], "the face count");
   CheckLimit(nv, p.limits().maxVertices, "maxMeshVertices", in.Loc(tok[0]),
              "too many vertices: " + std::to_string(nv));
-  p.CheckTriangles(nf, in.Loc(tok[1]));
+  p.CheckTriangles(nf, tok[1].line, tok[1].column);
   m.vertices.reserve(nv);
   for (uint64_t i = 0; i < nv; ++i) {
     nextNonEmpty("vertex " + std::to_string(i) + " of " + std::to_string(nv));
     if (tok.size() < 3) throw InputError(in.After(tok.back()), "expected three vertex coordinates");
     Vec3 v;
     for (int k = 0; k < 3; ++k) v[k] = in.Number(tok[k], "a vertex coordinate");
-    p.AddVertex(m, v, in.Loc(tok[0]));
+    p.AddVertex(m, v, tok[0].line, tok[0].column);
   }
   std::vector<uint32_t> poly;
   for (uint64_t i = 0; i < nf; ++i) {
@@ -196,9 +210,10 @@ PolyMesh ParseOff(std::string_view data, Parser& p) {
       poly.push_back(uint32_t(idx));
     }
     if (tok.size() > n + 1)
-      p.NotRendered(in.Loc(tok[n + 1]), "OFF face colours",
-                    "the scene's material colours the mesh");
-    p.AddPolygon(m, poly, in.Loc(tok[0]));
+      p.NotRendered(
+          "face colour", tok[n + 1].line, tok[n + 1].column, [] { return "OFF face colours"; },
+          "the scene's material colours the mesh");
+    p.AddPolygon(m, poly, tok[0]);
   }
   return m;
 }
@@ -210,12 +225,12 @@ PolyMesh ParseOff(std::string_view data, Parser& p) {
 class VertexMerger {
  public:
   VertexMerger(PolyMesh& m, const Parser& p) : m_(m), p_(p) {}
-  uint32_t Add(Vec3 v, const SourceLoc& where) {
+  uint32_t Add(Vec3 v, int line, int column) {
     v = v + Vec3::Zero();  // -0 + 0 = +0
     Key k;
     std::memcpy(k.bits, v.data(), sizeof(k.bits));
     auto [it, inserted] = map_.emplace(k, uint32_t(m_.vertices.size()));
-    if (inserted) p_.AddVertex(m_, v, where);
+    if (inserted) p_.AddVertex(m_, v, line, column);
     return it->second;
   }
 
@@ -276,11 +291,11 @@ PolyMesh ParseStlAscii(std::string_view data, const Parser& p) {
       Vec3 x;
       for (int i = 0; i < 3; ++i)
         x[i] = in.Number(next("a vertex coordinate"), "a vertex coordinate");
-      tri[v] = merge.Add(x, in.Loc(vt));
+      tri[v] = merge.Add(x, vt.line, vt.column);
     }
     expect("endloop");
     const Token end = expect("endfacet");
-    p.CheckTriangles(m.triangles.size() + 1, in.Loc(end));
+    p.CheckTriangles(m.triangles.size() + 1, end.line, end.column);
     m.triangles.push_back(tri);
   }
   return m;
@@ -333,12 +348,13 @@ PolyMesh ParseStlBinary(std::string_view data, Parser& p) {
           fail(off + 4 * c,
                "expected a finite vertex coordinate (triangle " + std::to_string(i) + ")");
       }
-      tri[v] = merge.Add(x, SourceLoc{p.name()});
+      tri[v] = merge.Add(x, 0, 0);
     }
     // The attribute bytes are 0 by the format; a few programs keep a face colour there.
     if (b[base + 48] != 0 || b[base + 49] != 0)
-      p.NotRendered(SourceLoc{p.name()}, "binary STL attribute bytes (face colours)",
-                    "the scene's material colours the mesh");
+      p.NotRendered(
+          "attribute", 0, 0, [] { return "binary STL attribute bytes (face colours)"; },
+          "the scene's material colours the mesh");
     m.triangles.push_back(tri);
   }
   return m;

@@ -123,7 +123,9 @@ class Parser {
   }
   double Number(const char* what) {
     const Token t = Next();
-    return ParseNumber(t.text, Origin(t), what);
+    double x;
+    if (ScanNumber(t.text, &x) == NumberStatus::kOk) return x;
+    return ParseNumber(t.text, Origin(t), what);  // the error, at the token
   }
   int Integer(const char* what) {
     const Token t = Next();

@@ -70,7 +70,7 @@ class Lexer {
         break;
       case TokenKind::kString:
         tok.kind = Tok::kString;
-        tok.text = std::move(t.str);
+        tok.text = csgrt::Lexer::StringValue(t);
         return tok;
       case TokenKind::kPunct:
         tok.kind = Tok::kPunct;

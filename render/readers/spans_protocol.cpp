@@ -27,7 +27,8 @@ void AppendNumber(double d, std::string& out) {
 
 void SpansProtocol::AnswerLine(std::string_view line, size_t lineNumber, std::string& out) {
   // Words on one line, numbered as the line is (render/readers/lexer.h).
-  Lexer lex(line, inputName_, LexerOptions{}, static_cast<int>(lineNumber));
+  Lexer& lex = lexer_;
+  lex.Reset(line, static_cast<int>(lineNumber));
   std::vector<Token>& tok = tokens_;
   lex.NextLine(tok);
   if (tok.empty() || tok[0].text[0] == '#') return;

@@ -20,7 +20,7 @@ class SpansProtocol {
   static constexpr size_t kMaxLineBytes = size_t{1} << 20;
 
   SpansProtocol(const CsgTree& tree, TRange range, std::string inputName)
-      : tree_(tree), range_(range), inputName_(std::move(inputName)) {}
+      : tree_(tree), range_(range), inputName_(inputName), lexer_({}, std::move(inputName), {}) {}
 
   // Answers one input line (without its '\n'), appending the answer (with '\n') to out; blank and
   // comment lines append nothing. lineNumber is 1-based, for error messages.
@@ -41,6 +41,7 @@ class SpansProtocol {
   SpanList spans_;
   EvalScratch scratch_;
   size_t rays_ = 0;
+  Lexer lexer_;                // reset to each line
   std::vector<Token> tokens_;  // one line's, reused
 };
 

@@ -73,7 +73,7 @@ TEST(Lexer, CTokensCommentsAndStrings) {
   lex.Next();
   t = lex.Next();
   EXPECT_EQ(t.kind, TokenKind::kString);
-  EXPECT_EQ(t.str, "re\"d");
+  EXPECT_EQ(Lexer::StringValue(t), "re\"d");
   EXPECT_EQ(ErrorOf([] {
               Lexer l("a /* never", "m.csg", LexerOptions{.cComments = true, .cTokens = true});
               l.Next();
