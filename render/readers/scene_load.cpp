@@ -8,7 +8,9 @@
 #include <string_view>
 
 #include "csg/base/input_error.h"
+#include "render/readers/lexer.h"
 #include "render/readers/mit6837.h"
+#include "render/readers/numbers.h"
 #include "render/readers/openscad_csg.h"
 #include "render/readers/openscad_scad.h"
 #include "render/readers/scene_json.h"
@@ -17,30 +19,14 @@ namespace csgrt {
 
 namespace {
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 // True when the first thing after whitespace and comments is '{'.
 bool LooksLikeJson(std::string_view t) {
-  size_t i = 0;
-  while (i < t.size()) {
-    const char c = t[i];
-    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
-      ++i;
-    } else if (t.compare(i, 2, "//") == 0) {
-      i = t.find('\n', i);
-      if (i == std::string_view::npos) return false;
-    } else if (t.compare(i, 2, "/*") == 0) {
-      i = t.find("*/", i + 2);
-      if (i == std::string_view::npos) return false;
-      i += 2;
-    } else {
-      return c == '{';
-    }
+  Lexer lex(t, "", LexerOptions{.punctuation = "{", .cComments = true});
+  try {
+    return lex.Next().Is("{");
+  } catch (const InputError&) {
+    return false;  // an unterminated comment
   }
-  return false;
 }
 
 std::string DetectFormat(const std::string& path, const std::string& text) {
@@ -70,9 +56,7 @@ std::string ReadSceneFile(const std::string& path, uint64_t maxBytes) {
   while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
     if (text.size() + n > maxBytes) {
       std::fclose(f);
-      throw InputError(
-          path, 0, 0,
-          "file is larger than the limit of " + std::to_string(maxBytes) + " bytes (maxFileBytes)");
+      ThrowLimitExceeded(SourceLoc{path}, "the file is too large", "maxFileBytes", maxBytes);
     }
     text.append(buf, n);
   }
@@ -82,7 +66,9 @@ std::string ReadSceneFile(const std::string& path, uint64_t maxBytes) {
   return text;
 }
 
-Scene LoadScene(const std::string& path, const LoadOptions& options) {
+namespace {
+
+Scene ReadScene(const std::string& path, const LoadOptions& options) {
   const std::string text = ReadSceneFile(path, options.limits.maxFileBytes);
   std::string format = options.format.empty() ? "auto" : options.format;
   if (format == "auto") {
@@ -109,6 +95,15 @@ Scene LoadScene(const std::string& path, const LoadOptions& options) {
   throw InputError(
       path, 0, 0,
       "unknown scene format \"" + format + "\" (supported: " + SupportedSceneFormats() + ")");
+}
+
+}  // namespace
+
+Scene LoadScene(const std::string& path, const LoadOptions& options) {
+  Scene scene = ReadScene(path, options);
+  if (options.printWarnings)
+    for (const Warning& w : scene.warnings) std::fprintf(stderr, "%s\n", w.ToString().c_str());
+  return scene;
 }
 
 CsgTree CompileSceneTree(const Scene& scene, const CsgTree::Options& options) {
