@@ -96,7 +96,8 @@ set(CSGRT_PUBLIC_HEADERS
   csg/base/math.h csg/base/span.h csg/base/bvh.h csg/base/input_error.h csg/base/source_loc.h
   primitives/primitive.h primitives/sphere.h primitives/box.h primitives/cone.h
   primitives/torus.h primitives/halfspace.h primitives/triangle.h primitives/mesh.h
-  primitives/polymesh.h primitives/tessellate.h
+  primitives/polymesh.h primitives/tessellate.h primitives/linear_extrude.h
+  primitives/rotate_extrude.h primitives/profile/profile2d.h
   csg/node.h csg/tree.h)
 install(TARGETS csgrt_base csgrt_primitives csgrt_core csgrt_fp EXPORT csgrtTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string_view>
 
@@ -101,8 +103,17 @@ Scene ReadScene(const std::string& path, const LoadOptions& options) {
 
 Scene LoadScene(const std::string& path, const LoadOptions& options) {
   Scene scene = ReadScene(path, options);
-  if (options.printWarnings)
-    for (const Warning& w : scene.warnings) std::fprintf(stderr, "%s\n", w.ToString().c_str());
+  if (options.printWarnings) {
+    // Once per process: an MIT 6.837 command line that asks for several images loads the scene
+    // once per image, and the user should read each warning once.
+    static std::mutex printedMutex;
+    static std::set<std::string> printed;
+    const std::lock_guard<std::mutex> lock(printedMutex);
+    for (const Warning& w : scene.warnings) {
+      const std::string line = w.ToString();
+      if (printed.insert(line).second) std::fprintf(stderr, "%s\n", line.c_str());
+    }
+  }
   return scene;
 }
 
