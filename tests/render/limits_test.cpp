@@ -15,27 +15,16 @@
 #include "render/cli/scene_options.h"
 #include "render/readers/mesh_io.h"
 #include "render/readers/scene_load.h"
+#include "render/scratch_files.h"
 
 namespace csgrt {
 namespace {
 
 namespace fs = std::filesystem;
 
-class Limits : public ::testing::Test {
+class Limits : public csgrt::testing::ScratchFiles {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("csgrt_limits_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
+  Limits() : ScratchFiles("csgrt_limits") {}
 
   // LoadScene's InputError message (what() is FILE:LINE:COL: message); "" when it loads.
   static std::string LoadError(const std::string& path, const LoadOptions& options) {
@@ -63,8 +52,6 @@ class Limits : public ::testing::Test {
     return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1,
             std::string(std::istreambuf_iterator<char>(f), {})};
   }
-
-  fs::path dir_;
 };
 
 std::string Repeat(const std::string& s, size_t n) {

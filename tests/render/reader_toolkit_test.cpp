@@ -17,6 +17,7 @@
 #include "render/readers/numbers.h"
 #include "render/readers/scene_load.h"
 #include "render/readers/triangulate.h"
+#include "render/scratch_files.h"
 
 namespace csgrt {
 namespace {
@@ -223,21 +224,9 @@ TEST(Triangulator, ConvexPolygonIsTheFanFromItsFirstVertex) {
 
 // ---- mesh files ---------------------------------------------------------------------------------
 
-class ReaderFiles : public ::testing::Test {
+class ReaderFiles : public csgrt::testing::ScratchFiles {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("csgrt_toolkit_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-  fs::path dir_;
+  ReaderFiles() : ScratchFiles("csgrt_toolkit") {}
 };
 
 // The L extruded from z = 0 to z = 1, its caps one concave polygon each, as OBJ or OFF.

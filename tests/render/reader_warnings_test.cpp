@@ -14,6 +14,7 @@
 #include "render/readers/openscad_csg.h"
 #include "render/readers/scene_json.h"
 #include "render/readers/scene_load.h"
+#include "render/scratch_files.h"
 
 namespace csgrt {
 namespace {
@@ -82,21 +83,9 @@ TEST(ReaderWarnings, OpenScadAlphaModifiersAndFe) {
             (Lines{"1:7 colour alpha", "3:2 '%' (background)", "4:2 '#' (highlight)", "4:25 $fe"}));
 }
 
-class MeshWarnings : public ::testing::Test {
+class MeshWarnings : public csgrt::testing::ScratchFiles {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("csgrt_warn_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-  fs::path dir_;
+  MeshWarnings() : ScratchFiles("csgrt_warn") {}
 };
 
 const char* kTetraObj =
@@ -141,18 +130,18 @@ TEST_F(MeshWarnings, LoadScenePrintsEachWarningOnceToStderr) {
       Write("s.json",
             "{\"materials\": {\"a\": {\"specular\": 1}, \"b\": {\"specular\": 1}},\n"
             " \"scene\": {\"sphere\": {\"radius\": 1}}}");
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   const Scene s = LoadScene(scene);
-  const std::string err = testing::internal::GetCapturedStderr();
+  const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(err, scene +
                      ":1:34: warning: \"specular\" is not rendered yet: the shader draws "
                      "ambient and Lambertian light only (no highlights)\n");
   EXPECT_EQ(s.warnings.size(), 1u);
   LoadOptions quiet;
   quiet.printWarnings = false;
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   LoadScene(scene, quiet);
-  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 }
 
 }  // namespace
