@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -61,37 +62,44 @@ Command AddCheckCommand(CLI::App& app) {
   sub->add_flag("--no-plot", args->noPlot, "do not draw the PNG");
   sub->add_flag("!--no-bracket", args->check.bracket,
                 "skip the inner/outer bracket check of the analytic spans");
-  return {
-      sub, [args, levels] {
-        args->check.levelsGiven = levels->count() > 0;
-        const Scene scene = LoadScene(args->scene, ToLoadOptions(args->sceneOptions));
-        WarnAboutUnreadSceneOptions(args->sceneOptions, scene, stderr);
-        if (!scene.root) throw InputError(args->scene, 0, 0, "the scene has no solid to check");
-        const reference::CheckReport report =
-            reference::RunCheck(*scene.root, args->check, &std::cerr);
-        reference::PrintTable(report, std::cout);
-        WriteFileAtomically(args->csv, [&](std::ostream& f) { reference::WriteCsv(report, f); });
-        std::cout << "wrote " << args->csv << "\n";
-        if (!args->noPlot) {
-          // A plot that cannot be drawn is an error: the user asked for it (--no-plot skips it).
-          const std::string png = Sibling(args->csv, ".png");
-          reference::DrawPlot(args->csv, png);
-          std::cout << "wrote " << png << "\n";
-        }
-        const std::string raysPath = Sibling(args->csv, ".rays");
-        std::remove(raysPath.c_str());  // a file from an earlier run would mislead
-        if (!report.disagreements.empty()) {
-          WriteFileAtomically(raysPath, [&](std::ostream& f) { reference::WriteRays(report, f); });
-          std::cout << report.disagreements.size() << " disagreeing rays written to " << raysPath
-                    << "\n";
-        }
-        if (!report.PolyhedralAgrees()) {
-          std::cout << "FAIL: csgrt-polyhedral disagrees with nef\n";
-          return 1;
-        }
-        std::cout << "OK: csgrt-polyhedral agrees with nef on every ray\n";
-        return 0;
-      }};
+  return {sub, [args, levels] {
+            args->check.levelsGiven = levels->count() > 0;
+            const Scene scene = LoadScene(args->scene, ToLoadOptions(args->sceneOptions));
+            WarnAboutUnreadSceneOptions(args->sceneOptions, scene, stderr);
+            if (!scene.root) throw InputError(args->scene, 0, 0, "the scene has no solid to check");
+            // Opened before the check runs: a CSV with nowhere to go fails at once, not after the
+            // Nef booleans.
+            AtomicFile csv(args->csv);
+            const reference::CheckReport report =
+                reference::RunCheck(*scene.root, args->check, &std::cerr);
+            reference::PrintTable(report, std::cout);
+            std::ostringstream csvText;
+            reference::WriteCsv(report, csvText);
+            csv.Write(csvText.str());
+            csv.Commit();
+            std::cout << "wrote " << args->csv << "\n";
+            if (!args->noPlot) {
+              // A plot that cannot be drawn is an error: the user asked for it (--no-plot skips
+              // it).
+              const std::string png = Sibling(args->csv, ".png");
+              reference::DrawPlot(args->csv, png);
+              std::cout << "wrote " << png << "\n";
+            }
+            const std::string raysPath = Sibling(args->csv, ".rays");
+            std::remove(raysPath.c_str());  // a file from an earlier run would mislead
+            if (!report.disagreements.empty()) {
+              WriteFileAtomically(raysPath,
+                                  [&](std::ostream& f) { reference::WriteRays(report, f); });
+              std::cout << report.disagreements.size() << " disagreeing rays written to "
+                        << raysPath << "\n";
+            }
+            if (!report.PolyhedralAgrees()) {
+              std::cout << "FAIL: csgrt-polyhedral disagrees with nef\n";
+              return 1;
+            }
+            std::cout << "OK: csgrt-polyhedral agrees with nef on every ray\n";
+            return 0;
+          }};
 }
 
 }  // namespace csgrt::cli

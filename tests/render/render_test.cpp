@@ -831,6 +831,11 @@ TEST(CheckCommand, HonoursTheSharedSceneOptions) {
   EXPECT_EQ(limited.status, 2);
   EXPECT_NE(limited.err.find("maxNodes"), std::string::npos) << limited.err;
   EXPECT_FALSE(fs::exists(d / "limited.csv"));
+  // A CSV folder that does not exist fails before the check runs, naming the folder.
+  const Captured nowhere = check((d / "s.json").string(), "no/such/folder.csv", {});
+  EXPECT_EQ(nowhere.status, 2);
+  EXPECT_NE(nowhere.err.find("does not exist"), std::string::npos) << nowhere.err;
+  EXPECT_EQ(nowhere.out.find("csgrt-analytic"), std::string::npos) << nowhere.out;
   const Captured unknown = check((d / "s.json").string(), "u.csv", {"--limit", "maxNodez=2"});
   EXPECT_EQ(unknown.status, 2);
   EXPECT_NE(unknown.err.find("unknown limit"), std::string::npos) << unknown.err;
