@@ -815,7 +815,9 @@ TEST(StabilityCommand, FilterCsvAndMarkdown) {
 // Skipped when csgrt was built without the CGAL reference (no check subcommand).
 TEST(CheckCommand, HonoursTheSharedSceneOptions) {
   const fs::path d = CliDir("check_options"), io = CliDir("check_options_io");
-  if (RunCapturing({"check", "--help"}, io).status != 0)
+  // `csgrt check --help` exits 0 even where there is no check (the top-level help answers), so
+  // ask the subcommand list.
+  if (RunCapturing({"--help"}, io).out.find("\n  check ") == std::string::npos)
     GTEST_SKIP() << "csgrt was built without the CGAL reference";
   WriteText(d / "s.json", kFloorScene);
   WriteText(d / "ball.csg", kCsgBall);
