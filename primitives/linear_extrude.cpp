@@ -487,18 +487,7 @@ Tessellation LinearExtrude::Tessellate(int level, TessellationSide side, const B
   if (e0.kind == ProfileElement::kEllipse) {
     const int n = 8 << level;
     const double rho = side == TessellationSide::kOuter ? 1 / std::cos(kPi / n) : 1.0;
-    const bool flip = e0.m.determinant() < 0;
-    for (int k = 0; k < n; ++k) {
-      const double a = 2 * kPi * (flip ? n - k : k) / n;
-      ring.push_back(e0.c + e0.m * Vec2(rho * std::cos(a), rho * std::sin(a)));
-    }
-    double h = 0;
-    for (int k = 0; k < n; ++k) {
-      const Vec2 ua = e0.inv * (ring[k] - e0.c), ub = e0.inv * (ring[(k + 1) % n] - e0.c);
-      const Vec2 ab = ub - ua;
-      const double u = std::clamp(-ua.dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-      h = std::max({h, std::abs(1 - ua.norm()), std::abs(1 - (ua + u * ab).norm())});
-    }
+    const double h = AppendEllipseRing(e0, n, rho, &ring);
     const double norm2 = Eigen::JacobiSVD<Mat2>(e0.m).singularValues()(0);
     deviation = std::max(1.0, scale_) * norm2 * h;
   } else {

@@ -401,19 +401,8 @@ Tessellation RotateExtrude::Tessellate(int level, TessellationSide side, const B
                                   " tessellation at level " + std::to_string(level));
     const int m = 8 << level;
     const double rho = side == TessellationSide::kOuter ? grow / std::cos(kPi / m) : grow;
-    const bool flip = e.m.determinant() < 0;
-    for (int j = 0; j < m; ++j) {
-      const double a = 2 * kPi * (flip ? m - j : j) / m;
-      ring.push_back(e.c + e.m * Vec2(rho * std::cos(a), rho * std::sin(a)));
-    }
     // The polygon's distance from the ellipse, in the unit frame, times the map's stretch.
-    double h = 0;
-    for (int j = 0; j < m; ++j) {
-      const Vec2 ua = e.inv * (ring[j] - e.c), ub = e.inv * (ring[(j + 1) % m] - e.c);
-      const Vec2 ab = ub - ua;
-      const double u = std::clamp(-ua.dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-      h = std::max({h, std::abs(1 - ua.norm()), std::abs(1 - (ua + u * ab).norm())});
-    }
+    const double h = AppendEllipseRing(e, m, rho, &ring);
     ringDeviation = smax * h;
   } else if (profile_.ConvexPolygonRing(&ring, &why)) {
     Vec2 cen = Vec2::Zero();

@@ -463,4 +463,22 @@ std::string Profile2D::ToString() const {
   return s.str();
 }
 
+double AppendEllipseRing(const ProfileElement& e, int n, double rho, std::vector<Vec2>* ring) {
+  const size_t first = ring->size();
+  const bool flip = e.m.determinant() < 0;
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * kPi * (flip ? n - k : k) / n;
+    ring->push_back(e.c + e.m * Vec2(rho * std::cos(a), rho * std::sin(a)));
+  }
+  double h = 0;
+  for (int k = 0; k < n; ++k) {
+    const Vec2 ua = e.inv * ((*ring)[first + k] - e.c);
+    const Vec2 ub = e.inv * ((*ring)[first + (k + 1) % n] - e.c);
+    const Vec2 ab = ub - ua;
+    const double u = std::clamp(-ua.dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    h = std::max({h, std::abs(1 - ua.norm()), std::abs(1 - (ua + u * ab).norm())});
+  }
+  return h;
+}
+
 }  // namespace csgrt

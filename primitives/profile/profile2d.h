@@ -110,4 +110,10 @@ class Profile2D {
   std::shared_ptr<const Data> data_;
 };
 
+// The n-gon inscribed in ellipse e scaled by rho about its centre (rho = 1: vertices on the
+// ellipse), wound as the ellipse is, appended to ring. Returns the polygon's largest distance from
+// the unscaled ellipse, measured in the ellipse's unit frame (times the map's largest stretch, a
+// bound in the plane).
+double AppendEllipseRing(const ProfileElement& e, int n, double rho, std::vector<Vec2>* ring);
+
 }  // namespace csgrt
