@@ -2,6 +2,13 @@ find_package(OpenImageIO REQUIRED CONFIG)
 find_package(TBB REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
+# OpenSCAD's 2-D subsystem (render/readers/shapes2d/): polygon clipping and offsets (Clipper 1, the
+# library OpenSCAD uses), text (FreeType, HarfBuzz, fontconfig), DXF and SVG import.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)
+pkg_check_modules(FONTS REQUIRED IMPORTED_TARGET freetype2 harfbuzz fontconfig)
+pkg_check_modules(DXFLIB REQUIRED IMPORTED_TARGET dxflib)
+pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 
 # Debian 12's OpenImageIO package config lists /usr/include/opencv4 among its include folders
 # although OpenImageIO's headers do not need OpenCV; drop folders that do not exist rather than
@@ -28,14 +35,16 @@ set_target_properties(csgrt_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden
 install(TARGETS csgrt_oiio LIBRARY DESTINATION ${CSGRT_MODULE_INSTALL_DIR})
 
 # The renderer library: the renderer itself (render/), the image output (render/image/) but its
-# OpenImageIO module, and the scene readers (render/readers/).
+# OpenImageIO module, and the scene readers (render/readers/, with the OpenSCAD reader's 2-D
+# shapes in render/readers/shapes2d/).
 file(GLOB CSGRT_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/readers/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/readers/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/readers/shapes2d/*.cpp)
 list(FILTER CSGRT_RENDER_SOURCES EXCLUDE REGEX "/oiio_module\\.cpp$")
 add_library(csgrt_render STATIC ${CSGRT_RENDER_SOURCES})
 target_link_libraries(csgrt_render
   PUBLIC csgrt::core TBB::tbb nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
-  PRIVATE csgrt_warnings)
+  PRIVATE csgrt_warnings PkgConfig::CLIPPER PkgConfig::FONTS PkgConfig::DXFLIB PkgConfig::LIBXML2)
 add_dependencies(csgrt_render csgrt_oiio)
 # Where image_module.cpp looks for the module: relative to the installed program, and the build.
 file(RELATIVE_PATH _module_from_bin ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}

@@ -127,6 +127,11 @@ void SceneBuilder::NotRendered(const SourceLoc& where, std::string_view field,
   Add(Warning{where, std::string(field) + " is not rendered yet: " + why});
 }
 
+void SceneBuilder::Warn(const SourceLoc& where, std::string message) {
+  const std::string key = where.ToString() + '\n' + message;
+  if (warned_.insert(key).second) scene_.warnings.push_back(Warning{where, std::move(message)});
+}
+
 void SceneBuilder::Add(Warning w) {
   // Once per file and field: the message up to its reason names the field.
   const std::string key = w.where.file + '\n' + w.message.substr(0, w.message.find(':'));

@@ -105,6 +105,9 @@ class SceneBuilder {
   // ---- warnings ----
   // Says once per `field` and file that it is read but not rendered; later uses stay silent.
   void NotRendered(const SourceLoc& where, std::string_view field, const std::string& why);
+  // A warning about the model itself (what OpenSCAD warns about: a child a primitive drops, a
+  // 2-D object in a 3-D operation), once per location and message.
+  void Warn(const SourceLoc& where, std::string message);
 
   // The scene, with the warnings of the mesh files it read.
   Scene Finish();

@@ -1,0 +1,39 @@
+// OpenSCAD's import() of 2-D files: DXF (through dxflib) and SVG (through libxml2), read into
+// closed outlines as OpenSCAD 2021 reads them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "csg/base/source_loc.h"
+#include "render/readers/openscad_facets.h"
+#include "render/readers/shapes2d/polygons.h"
+
+namespace csgrt {
+
+struct Import2DSpec {
+  std::string path;            // the file, already resolved against the model's folder
+  std::string layer;           // DXF: only this layer (empty: all layers)
+  Vec2 origin = Vec2::Zero();  // DXF: this point of the drawing goes to (0, 0)
+  double scale = 1;            // DXF: applied after origin
+  double dpi = 72;             // SVG: user units per inch, as OpenSCAD's import(dpi = ...)
+  bool center = false;         // SVG: centre the drawing's bounds on the origin
+  OpenScadResolution res;      // arcs, circles and curves divided as OpenSCAD divides them
+  double maxDeviation = 0;     // > 0: divide curves to this deviation instead (model units)
+  size_t maxFileBytes = 0;     // 0: no limit
+};
+
+struct Import2DResult {
+  Paths2 paths;
+  FillRule fill = FillRule::kEvenOdd;  // how OpenSCAD fills the paths
+  // Said once each, at a location in the imported file (what OpenSCAD warns about: open
+  // outlines it drops, entities it does not read).
+  std::vector<std::pair<SourceLoc, std::string>> warnings;
+};
+
+// A file that cannot be read or is malformed throws InputError at its own FILE:LINE:COL (line 0
+// where the library gives no line).
+Import2DResult ImportDxf(const Import2DSpec& spec);
+Import2DResult ImportSvg(const Import2DSpec& spec);
+
+}  // namespace csgrt
