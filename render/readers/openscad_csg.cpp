@@ -1,5 +1,6 @@
 #include "render/readers/openscad_csg.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -14,7 +15,9 @@
 #include "csg/base/input_error.h"
 #include "primitives/box.h"
 #include "primitives/cone.h"
+#include "primitives/linear_extrude.h"
 #include "primitives/mesh.h"
+#include "primitives/rotate_extrude.h"
 #include "primitives/sphere.h"
 #include "render/readers/lexer.h"
 #include "render/readers/numbers.h"
@@ -22,6 +25,10 @@
 #include "render/readers/openscad_facets.h"
 #include "render/readers/scene_builder.h"
 #include "render/readers/scene_load.h"
+#include "render/readers/shapes2d/import2d.h"
+#include "render/readers/shapes2d/polygons.h"
+#include "render/readers/shapes2d/shape2d.h"
+#include "render/readers/shapes2d/text.h"
 #include "render/readers/triangulate.h"
 
 namespace csgrt {
@@ -514,32 +521,65 @@ Mat3 RotZ(double a) {
 }
 
 // A child as its parent sees it: absent (dropped by % or *) or present, possibly empty geometry
-// (node == nullptr), which matters to difference and intersection.
+// (neither node nor shape), which matters to difference and intersection. Present geometry is
+// 3-D (node) or 2-D (shape), never both.
 struct Built {
   bool present = false;
   NodePtr node;
+  Shape2Ptr shape;
+  int Dimension() const { return node ? 3 : shape ? 2 : 0; }
+};
+
+// The children of an operator in the dimension OpenSCAD gives it: that of its first non-empty
+// child, or the one the operator requires (an extrusion's 2-D). Empty children are kept (a
+// difference whose first child is empty is empty).
+struct Children {
+  int dimension = 0;  // 0: every child is empty
+  std::vector<Built> items;
+  std::vector<NodePtr> TakeNodes() {
+    std::vector<NodePtr> out;
+    for (Built& b : items) out.push_back(std::move(b.node));
+    return out;
+  }
+  std::vector<Shape2Ptr> Shapes() const {
+    std::vector<Shape2Ptr> out;
+    for (const Built& b : items) out.push_back(b.shape);
+    return out;
+  }
 };
 
 class Builder {
  public:
-  Builder(const std::string& path, OpenScadFacets facets, SceneBuilder& builder)
-      : path_(path), facets_(facets), builder_(builder) {}
+  Builder(const std::string& path, const OpenScadOptions& options, SceneBuilder& builder)
+      : path_(path),
+        facets_(options.facets),
+        polygonMaxFn_(options.polygonMaxFn),
+        builder_(builder) {}
 
   NodePtr BuildRoot(const std::vector<Statement>& top) {
     // The root modifier: the first '!' subtree (outside disabled ones), without its ancestors,
     // is the whole model (OpenSCAD warns about and ignores any later one).
-    if (const Statement* root = FindRoot(top)) {
-      Statement copy = CopyShallow(*root);
+    Built root;
+    const int line = top.empty() ? 1 : top.front().line, col = top.empty() ? 1 : top.front().col;
+    if (const Statement* r = FindRoot(top)) {
+      Statement copy = CopyShallow(*r);
       copy.modifiers &= ~kRoot;
-      return Build(copy).node;
+      root = Build(copy);
+    } else {
+      Statement group;
+      group.line = line;
+      group.col = col;
+      root = Build(group, &top);
     }
-    std::vector<NodePtr> kids;
-    for (const Statement& s : top) {
-      Built b = Build(s);
-      if (b.node) kids.push_back(std::move(b.node));
+    if (root.shape) {
+      // OpenSCAD exports no solid from a 2-D model; its preview draws 2-D objects as plates 1
+      // thick, centred on z = 0, and so does csgrt, saying so.
+      builder_.Warn(Origin(line, col),
+                    "the model is 2-D: drawn as OpenSCAD's preview draws it, extruded 1 unit "
+                    "thick about z = 0 (openscad exports no 3-D file from it)");
+      return Extrude(root.shape, 1, true, Vec2(1, 1), 0, 0, OpenScadResolution{}, line, col);
     }
-    return Combine(NodeKind::kUnion, std::move(kids), top.empty() ? 1 : top.front().line,
-                   top.empty() ? 1 : top.front().col);
+    return std::move(root.node);
   }
 
  private:
@@ -556,6 +596,7 @@ class Builder {
   }
 
   SourceLoc Origin(int line, int col) const { return SourceLoc{path_, line, col}; }
+  SourceLoc Origin(const Statement& s) const { return Origin(s.line, s.col); }
   [[noreturn]] void Fail(const Statement& s, const std::string& what) const {
     throw InputError(path_, s.line, s.col, what);
   }
@@ -565,7 +606,7 @@ class Builder {
   // A leaf built at the statement; its constructor's errors are located there.
   template <class P, class... A>
   NodePtr Leaf(const Statement& s, const A&... args) {
-    return builder_.Primitive(Origin(s.line, s.col), [&] { return std::make_shared<P>(args...); });
+    return builder_.Primitive(Origin(s), [&] { return std::make_shared<P>(args...); });
   }
 
   // An operator over the non-empty children; one child is returned as is.
@@ -575,65 +616,129 @@ class Builder {
     return builder_.Operator(kind, std::move(kids), Origin(line, col));
   }
 
-  std::vector<Built> BuildChildren(const Statement& s) {
-    std::vector<Built> out;
-    for (const Statement& c : s.children) {
+  // The statement's children (or `list` for the implicit top-level group), in the operator's
+  // dimension (`required`, or that of the first non-empty child); a child of the other dimension
+  // is dropped with the warnings openscad gives.
+  Children CollectChildren(const Statement& s, int required = 0,
+                           const std::vector<Statement>* list = nullptr) {
+    Children out;
+    out.dimension = required;
+    bool mixed = false;
+    for (const Statement& c : list ? *list : s.children) {
       Built b = Build(c);
-      if (b.present) out.push_back(std::move(b));
+      if (!b.present) continue;
+      const int d = b.Dimension();
+      if (d != 0 && out.dimension == 0) out.dimension = d;
+      if (d != 0 && d != out.dimension) {
+        if (!mixed && required == 0)
+          builder_.Warn(Origin(s), "Mixing 2D and 3D objects is not supported");
+        mixed = true;
+        builder_.Warn(Origin(c), d == 2 ? "Ignoring 2D child object for 3D operation"
+                                        : "Ignoring 3D child object for 2D operation");
+        continue;
+      }
+      out.items.push_back(std::move(b));
     }
     return out;
   }
 
-  NodePtr UnionOfChildren(const Statement& s) {
-    std::vector<NodePtr> kids;
-    for (Built& b : BuildChildren(s))
-      if (b.node) kids.push_back(std::move(b.node));
-    return Combine(NodeKind::kUnion, std::move(kids), s.line, s.col);
+  // The union of the children, in their dimension.
+  Built UnionOfChildren(const Statement& s, const std::vector<Statement>* list = nullptr) {
+    Children kids = CollectChildren(s, 0, list);
+    Built out;
+    out.present = true;
+    if (kids.dimension == 2)
+      out.shape = Shape2::Combine(Shape2::kUnion, kids.Shapes());
+    else
+      out.node = CombineNonEmpty(NodeKind::kUnion, kids.TakeNodes(), s);
+    return out;
   }
 
-  NodePtr WithTransform(NodePtr n, const Mat4& m, const Statement& s) {
-    if (!n) return nullptr;
-    // A singular map flattens its children to zero volume: nothing of the solid remains.
+  NodePtr CombineNonEmpty(NodeKind kind, std::vector<NodePtr> kids, const Statement& s) {
+    std::vector<NodePtr> kept;
+    for (NodePtr& n : kids)
+      if (n) kept.push_back(std::move(n));
+    return Combine(kind, std::move(kept), s.line, s.col);
+  }
+
+  // The 2-D union of a 2-D operation's children (extrusions, offset).
+  Shape2Ptr Profile(const Statement& s) {
+    return Shape2::Combine(Shape2::kUnion, CollectChildren(s, 2).Shapes());
+  }
+
+  // OpenSCAD drops a primitive's children with a warning (its dump never has them; a hand-written
+  // .csg may).
+  void NoChildren(const Statement& s) {
+    if (!s.children.empty())
+      builder_.Warn(Origin(s.children.front()),
+                    "module " + s.name + "() does not support child modules");
+  }
+
+  Built WithTransform(Built b, const Mat4& m, const Statement& s) {
+    if (b.shape) {
+      // A 3-D matrix acts on a 2-D object in the plane: its x and y rows, without z.
+      const Mat2 a = m.topLeftCorner<2, 2>();
+      const Vec2 t(m(0, 3), m(1, 3));
+      if (!a.allFinite() || !t.allFinite()) Fail(s, s.name + "(): the transform is not finite");
+      if (a.determinant() == 0) {
+        builder_.Warn(Origin(s), "Scaling a 2D object with 0 - removing object");
+        b.shape = nullptr;
+      } else {
+        b.shape = Shape2::Transform(b.shape, a, t);
+      }
+      return b;
+    }
+    if (!b.node) return b;
+    // A singular map flattens its children to zero volume: nothing of the solid remains to be
+    // seen by a ray (openscad keeps the flat faces, which are not a valid 2-manifold).
     if (m.allFinite() && m.row(3) == Eigen::RowVector4d(0, 0, 0, 1) &&
-        m.topLeftCorner<3, 3>().determinant() == 0)
-      return nullptr;
-    return builder_.Transformed(std::move(n), m, Origin(s.line, s.col));
+        m.topLeftCorner<3, 3>().determinant() == 0) {
+      builder_.Warn(Origin(s),
+                    s.name +
+                        "(): the matrix is singular: its children have no volume and "
+                        "are not drawn (openscad keeps them as flat, non-manifold faces)");
+      b.node = nullptr;
+      return b;
+    }
+    b.node = builder_.Transformed(std::move(b.node), m, Origin(s));
+    return b;
   }
 
-  Built Build(const Statement& s) {
+  Built Build(const Statement& s, const std::vector<Statement>* topLevel = nullptr) {
     Built result;
     // '%' (background) is drawn only by OpenSCAD's preview, transparent; '*' disables.
     if (s.modifiers & kBackground)
-      builder_.NotRendered(Origin(s.line, s.col), "'%' (background)",
+      builder_.NotRendered(Origin(s), "'%' (background)",
                            "the subtree is not part of the model, so it is not drawn");
     if (s.modifiers & (kDisable | kBackground)) return result;  // not part of the model
     if (s.modifiers & kHighlight)
-      builder_.NotRendered(Origin(s.line, s.col), "'#' (highlight)",
+      builder_.NotRendered(Origin(s), "'#' (highlight)",
                            "the subtree is drawn in its own colour, not highlighted");
-    Count(s);
+    if (!topLevel) Count(s);
     result.present = true;
     const std::string& name = s.name;
-    if (name.empty() || name == "group" || name == "union" || name == "render") {
+    if (topLevel) {
+      result = UnionOfChildren(s, topLevel);
+    } else if (name.empty() || name == "group" || name == "union" || name == "render") {
       Args(s, name == "render" ? std::vector<std::string>{"convexity"} : std::vector<std::string>{},
            path_);
-      result.node = UnionOfChildren(s);
-    } else if (name == "difference") {
+      result = UnionOfChildren(s);
+    } else if (name == "difference" || name == "intersection") {
       Args(s, {}, path_);
-      std::vector<Built> kids = BuildChildren(s);
-      if (kids.empty() || !kids.front().node) return result;  // nothing to subtract from
-      std::vector<NodePtr> ops;
-      for (Built& b : kids)
-        if (b.node) ops.push_back(std::move(b.node));
-      result.node = Combine(NodeKind::kDifference, std::move(ops), s.line, s.col);
-    } else if (name == "intersection") {
-      Args(s, {}, path_);
-      std::vector<Built> kids = BuildChildren(s);
-      std::vector<NodePtr> ops;
-      for (Built& b : kids) {
-        if (!b.node) return result;  // intersecting with nothing gives nothing
-        ops.push_back(std::move(b.node));
+      const bool difference = name == "difference";
+      Children kids = CollectChildren(s);
+      if (kids.dimension == 2) {
+        result.shape = Shape2::Combine(difference ? Shape2::kDifference : Shape2::kIntersection,
+                                       kids.Shapes());
+      } else if (!kids.items.empty()) {
+        std::vector<NodePtr> ops = kids.TakeNodes();
+        // Nothing to subtract from, or an intersection with nothing: nothing.
+        bool empty = !ops.front();
+        for (const NodePtr& n : ops) empty = empty || (!difference && !n);
+        if (!empty)
+          result.node = CombineNonEmpty(
+              difference ? NodeKind::kDifference : NodeKind::kIntersection, std::move(ops), s);
       }
-      result.node = Combine(NodeKind::kIntersection, std::move(ops), s.line, s.col);
     } else if (name == "multmatrix") {
       Args a(s, {"m"}, path_);
       Mat4 m = Mat4::Identity();
@@ -645,11 +750,11 @@ class Builder {
           for (size_t c = 0; c < row.size(); ++c) m(r, c) = row[c];
         }
       }
-      result.node = WithTransform(UnionOfChildren(s), m, s);
+      result = WithTransform(UnionOfChildren(s), m, s);
     } else if (name == "translate" || name == "scale" || name == "mirror" || name == "rotate") {
-      result.node = BuildTransformShorthand(s);
+      result = BuildTransformShorthand(s);
     } else if (name == "color") {
-      result.node = BuildColor(s);
+      result = BuildColor(s);
     } else if (name == "cube") {
       result.node = BuildCube(s);
     } else if (name == "sphere") {
@@ -658,22 +763,37 @@ class Builder {
       result.node = BuildCylinder(s);
     } else if (name == "polyhedron") {
       result.node = BuildPolyhedron(s);
+    } else if (name == "square") {
+      result.shape = BuildSquare(s);
+    } else if (name == "circle") {
+      result.shape = BuildCircle(s);
+    } else if (name == "polygon") {
+      result.shape = BuildPolygon(s);
+    } else if (name == "offset") {
+      result.shape = BuildOffset(s);
+    } else if (name == "text") {
+      result.shape = BuildText(s);
+    } else if (name == "import") {
+      result = BuildImport(s);
+    } else if (name == "linear_extrude") {
+      result.node = BuildLinearExtrude(s);
+    } else if (name == "rotate_extrude") {
+      result.node = BuildRotateExtrude(s);
     } else {
-      static const char* kUnsupported[] = {
-          "hull",       "minkowski", "linear_extrude", "rotate_extrude", "resize",  "offset",
-          "projection", "import",    "surface",        "text",           "square",  "circle",
-          "polygon",    "roof",      "fill",           "child",          "children"};
+      static const char* kUnsupported[] = {"hull", "minkowski", "resize", "projection", "surface",
+                                           "roof", "fill",      "child",  "children"};
       for (const char* u : kUnsupported)
         if (name == u)
           Fail(s, "unsupported OpenSCAD node '" + name + "' on line " + std::to_string(s.line) +
-                      " (csgrt reads cube, sphere, cylinder, polyhedron, multmatrix, union, "
-                      "difference, intersection, group, color, render)");
+                      " (csgrt reads the 3-D primitives, polyhedron, the 2-D shapes, text, "
+                      "offset, import, linear_extrude, rotate_extrude, multmatrix, the "
+                      "booleans, group, color, render)");
       Fail(s, "unknown OpenSCAD node '" + name + "' on line " + std::to_string(s.line));
     }
     return result;
   }
 
-  NodePtr BuildTransformShorthand(const Statement& s) {
+  Built BuildTransformShorthand(const Statement& s) {
     Mat4 m = Mat4::Identity();
     if (s.name == "translate") {
       Args a(s, {"v"}, path_);
@@ -727,11 +847,14 @@ class Builder {
     return WithTransform(UnionOfChildren(s), m, s);
   }
 
-  NodePtr BuildColor(const Statement& s) {
+  Built BuildColor(const Statement& s) {
     Args a(s, {"c", "alpha"}, path_);
-    NodePtr body = UnionOfChildren(s);
+    Built built = UnionOfChildren(s);
     const Value* c = a.Get("c");
-    if (!body || !c) return body;
+    // A 2-D object's colour does not reach its extrusion (OpenSCAD shows it in the default
+    // colour too).
+    if (!built.node || !c) return built;
+    NodePtr& body = built.node;
     Vec3 rgb;
     double alpha = 1;
     if (c->kind == Value::Kind::kString) {
@@ -751,7 +874,7 @@ class Builder {
     const std::string matName = "rgba(" + OpenScadNumber(rgb.x()) + ", " + OpenScadNumber(rgb.y()) +
                                 ", " + OpenScadNumber(rgb.z()) + ", " + OpenScadNumber(alpha) + ")";
     if (body->material == kNoMaterial) body->material = MaterialIndex(matName, rgb);
-    return body;
+    return built;
   }
 
   int MaterialIndex(const std::string& name, const Vec3& rgb) {
@@ -762,6 +885,7 @@ class Builder {
   }
 
   NodePtr BuildCube(const Statement& s) {
+    NoChildren(s);
     Args a(s, {"size", "center"}, path_);
     Vec3 size(1, 1, 1);
     if (const Value* v = a.Get("size")) {
@@ -781,11 +905,12 @@ class Builder {
   }
 
   NodePtr BuildSphere(const Statement& s) {
+    NoChildren(s);
     Args a(s, {"r", "d", "$fn", "$fa", "$fs"}, path_, &builder_);
     double r = a.Number("r", 1);
     if (a.Has("d")) r = a.Number("d", 2) / 2;
     if (!(r > 0) || std::isinf(r)) return nullptr;
-    if (facets_ == OpenScadFacets::kOpenScad) {
+    if (facets_ == OpenScadFacets::kOpenScad || DeliberatePolygon(a)) {
       const int64_t n = OpenScadFragments(r, a.Resolution());
       CheckFacetCount(s, n * ((n + 1) / 2));
       return MeshLeaf(OpenScadSphereMesh(r, a.Resolution()), s);
@@ -794,6 +919,7 @@ class Builder {
   }
 
   NodePtr BuildCylinder(const Statement& s) {
+    NoChildren(s);
     Args a(s, {"h", "r1", "r2", "center", "r", "d", "d1", "d2", "$fn", "$fa", "$fs"}, path_,
            &builder_);
     const double h = a.Number("h", 1);
@@ -809,7 +935,7 @@ class Builder {
     if (!(h > 0) || std::isinf(h) || !(r1 >= 0) || !(r2 >= 0) || (r1 == 0 && r2 == 0) ||
         std::isinf(r1) || std::isinf(r2))
       return nullptr;
-    if (facets_ == OpenScadFacets::kOpenScad) {
+    if (facets_ == OpenScadFacets::kOpenScad || DeliberatePolygon(a)) {
       CheckFacetCount(s, 2 * int64_t{OpenScadFragments(std::fmax(r1, r2), a.Resolution())});
       return MeshLeaf(OpenScadCylinderMesh(h, r1, r2, center, a.Resolution()), s);
     }
@@ -831,6 +957,7 @@ class Builder {
   }
 
   NodePtr BuildPolyhedron(const Statement& s) {
+    NoChildren(s);
     Args a(s, {"points", "faces", "convexity", "triangles"}, path_);
     const Value* pv = a.Get("points");
     if (!pv) Fail(s, "polyhedron(): points are missing");
@@ -878,15 +1005,328 @@ class Builder {
     return builder_.SolidMesh(std::move(mesh), Origin(s.line, s.col), "polyhedron()");
   }
 
+  // ---- 2-D objects ----
+
+  // OpenSCAD users write cylinder($fn = 6) for a hexagon and circle($fn = 4) for a diamond: in
+  // the exact mode an explicit $fn up to polygonMaxFn_ keeps OpenSCAD's polygon.
+  bool DeliberatePolygon(const Args& a) const {
+    const double fn = a.Number("$fn", 0);
+    return facets_ == OpenScadFacets::kExact && fn > 0 && fn <= polygonMaxFn_;
+  }
+
+  // The deviation of the exact mode's flattened curves (offset, text, import): a millionth of
+  // the object's extent, never below what doubles resolve there.
+  static double ExactDeviation(double extent) {
+    return std::fmax(1e-6 * extent, 64 * kMachineEpsilon * extent);
+  }
+
+  Shape2Ptr BuildSquare(const Statement& s) {
+    NoChildren(s);
+    Args a(s, {"size", "center"}, path_);
+    Vec2 size(1, 1);
+    if (const Value* v = a.Get("size")) {
+      if (v->kind == Value::Kind::kNumber) {
+        size = Vec2::Constant(v->number);
+      } else {
+        const std::vector<double> k = a.Numbers(*v, "size", 2, 2);
+        size = Vec2(k[0], k[1]);
+      }
+    }
+    const bool center = a.Bool("center", false);
+    if (!size.allFinite() || !(size.minCoeff() > 0)) return nullptr;  // OpenSCAD: nothing
+    const Vec2 lo = center ? Vec2(-size / 2) : Vec2::Zero();
+    const Vec2 hi = lo + size;
+    return Shape2::Polygon(Paths2{{lo, Vec2(hi.x(), lo.y()), hi, Vec2(lo.x(), hi.y())}});
+  }
+
+  Shape2Ptr BuildCircle(const Statement& s) {
+    NoChildren(s);
+    Args a(s, {"r", "d", "$fn", "$fa", "$fs"}, path_, &builder_);
+    double r = a.Number("r", 1);
+    if (a.Has("d")) r = a.Number("d", 2) / 2;
+    if (!(r > 0) || std::isinf(r)) return nullptr;
+    const int n = OpenScadFragments(r, a.Resolution());
+    if (facets_ == OpenScadFacets::kOpenScad || DeliberatePolygon(a)) CheckFacetCount(s, n);
+    return Shape2::Circle(r, n, DeliberatePolygon(a));
+  }
+
+  Shape2Ptr BuildPolygon(const Statement& s) {
+    NoChildren(s);
+    Args a(s, {"points", "paths", "convexity"}, path_);
+    const Value* pv = a.Get("points");
+    if (!pv) return nullptr;
+    if (pv->kind != Value::Kind::kVector) a.Fail(*pv, "points must be a vector of [x, y]");
+    std::vector<Vec2> points;
+    for (const Value& p : pv->items) {
+      // OpenSCAD takes [x, y] and ignores a z.
+      const std::vector<double> c = a.Numbers(p, "a point", 2, 3);
+      if (!std::isfinite(c[0]) || !std::isfinite(c[1])) a.Fail(p, "a point is not finite");
+      points.emplace_back(c[0], c[1]);
+    }
+    builder_.CheckMeshSize(points.size(), 0, Origin(s), "polygon()");
+    Paths2 paths;
+    if (const Value* paths_value = a.Get("paths")) {
+      if (paths_value->kind != Value::Kind::kVector)
+        a.Fail(*paths_value, "paths must be a vector of index lists");
+      for (const Value& path : paths_value->items) {
+        if (path.kind != Value::Kind::kVector) a.Fail(path, "a path must be a list of indices");
+        std::vector<Vec2> ring;
+        for (const Value& i : path.items) {
+          if (i.kind != Value::Kind::kNumber || !(i.number >= 0) ||
+              i.number >= static_cast<double>(points.size()) || i.number != std::floor(i.number))
+            a.Fail(i, "a path index must be a whole number from 0 to " +
+                          std::to_string(points.size()) + " - 1");
+          ring.push_back(points[static_cast<size_t>(i.number)]);
+        }
+        paths.push_back(std::move(ring));
+      }
+    } else {
+      paths.push_back(points);
+    }
+    // A path of fewer than three distinct points encloses nothing.
+    Paths2 kept;
+    for (std::vector<Vec2>& path : paths) {
+      path.erase(std::unique(path.begin(), path.end()), path.end());
+      while (path.size() > 1 && path.front() == path.back()) path.pop_back();
+      if (path.size() >= 3) kept.push_back(std::move(path));
+    }
+    if (kept.empty()) return nullptr;
+    return Shape2::Polygon(std::move(kept));
+  }
+
+  Shape2Ptr BuildOffset(const Statement& s) {
+    Args a(s, {"r", "delta", "chamfer", "$fn", "$fa", "$fs"}, path_, &builder_);
+    OffsetJoin join = OffsetJoin::kMiter;
+    double amount = 1;  // OpenSCAD's default: delta = 1
+    if (a.Has("r")) {
+      join = OffsetJoin::kRound;
+      amount = a.Number("r", 1);
+    } else {
+      amount = a.Number("delta", 1);
+      if (a.Bool("chamfer", false)) join = OffsetJoin::kChamfer;
+    }
+    if (!std::isfinite(amount)) Fail(s, "offset(): the amount must be finite");
+    Shape2Ptr child = Profile(s);
+    if (!child || amount == 0) return child;  // an offset by 0 is the child, exactly
+    Polygons2 in;
+    double arcTolerance = 0;
+    if (facets_ == OpenScadFacets::kOpenScad) {
+      in = OpenScadPolygons(child);
+    } else {
+      const Bounds2 b = LeafBounds(child);
+      const double extent = (b.hi - b.lo).maxCoeff() + 2 * std::fabs(amount);
+      arcTolerance = ExactDeviation(extent);
+      in = FlattenedPolygons(child, arcTolerance);
+    }
+    Polygons2 out = OffsetPolygons(in, join, amount, a.Resolution(), arcTolerance);
+    if (out.paths.empty()) return nullptr;
+    return Shape2::Polygon(std::move(out.paths));
+  }
+
+  Shape2Ptr BuildText(const Statement& s) {
+    NoChildren(s);
+    Args a(s,
+           {"text", "size", "font", "halign", "valign", "spacing", "direction", "language",
+            "script", "$fn", "$fa", "$fs"},
+           path_, &builder_);
+    TextSpec spec;
+    spec.text = String(a, "text", "");
+    spec.size = a.Number("size", spec.size);
+    spec.font = String(a, "font", spec.font);
+    spec.halign = String(a, "halign", spec.halign);
+    spec.valign = String(a, "valign", spec.valign);
+    spec.spacing = a.Number("spacing", spec.spacing);
+    spec.direction = String(a, "direction", spec.direction);
+    spec.language = String(a, "language", spec.language);
+    spec.script = String(a, "script", spec.script);
+    spec.res = a.Resolution();
+    if (facets_ == OpenScadFacets::kExact) spec.maxDeviation = ExactDeviation(std::fabs(spec.size));
+    if (spec.text.empty()) return nullptr;
+    TextOutlines outlines;
+    try {
+      outlines = ShapeText(spec);
+    } catch (const std::invalid_argument& e) {
+      Fail(s, std::string("text(): ") + e.what());
+    }
+    if (!outlines.fallback.empty()) builder_.Warn(Origin(s), "text(): " + outlines.fallback);
+    Polygons2 region = SanitizePaths(outlines.contours, FillRule::kNonZero);
+    if (region.paths.empty()) return nullptr;
+    return Shape2::Polygon(std::move(region.paths));
+  }
+
+  static std::string String(const Args& a, const std::string& name, const std::string& fallback) {
+    const Value* v = a.Get(name);
+    if (!v) return fallback;
+    if (v->kind != Value::Kind::kString) a.Fail(*v, "expected a string for " + name);
+    return v->text;
+  }
+
+  Built BuildImport(const Statement& s) {
+    NoChildren(s);
+    Args a(s,
+           {"file", "layer", "origin", "scale", "convexity", "center", "dpi", "$fn", "$fa", "$fs",
+            "timestamp"},
+           path_, &builder_);
+    const std::string file = String(a, "file", "");
+    if (file.empty()) Fail(s, "import(): the file is missing");
+    const size_t dot = file.find_last_of('.');
+    const std::string ext = dot == std::string::npos ? "" : Lower(file.substr(dot + 1));
+    Built out;
+    out.present = true;
+    if (ext == "stl" || ext == "off" || ext == "obj") {
+      PolyMesh mesh = builder_.ReadMesh(file, Origin(s));
+      // An empty file is an empty object in OpenSCAD.
+      if (!mesh.triangles.empty())
+        out.node = builder_.SolidMesh(std::move(mesh), Origin(s), "import(\"" + file + "\")");
+      return out;
+    }
+    if (ext != "dxf" && ext != "svg")
+      Fail(s, "import(): csgrt reads STL, OFF, OBJ, DXF and SVG files, not \"" + file + "\"");
+    Import2DSpec spec;
+    spec.path = builder_.ResolvePath(file);
+    spec.layer = String(a, "layer", "");
+    if (const Value* v = a.Get("origin")) {
+      const std::vector<double> o = a.Numbers(*v, "origin", 2, 2);
+      spec.origin = Vec2(o[0], o[1]);
+    }
+    spec.scale = a.Number("scale", 1);
+    spec.dpi = a.Number("dpi", spec.dpi);
+    spec.center = a.Bool("center", false);
+    if (!std::isfinite(spec.scale) || !(spec.dpi > 0) || !std::isfinite(spec.dpi))
+      Fail(s, "import(): scale must be finite and dpi positive");
+    spec.res = a.Resolution();
+    spec.maxFileBytes = builder_.limits().maxFileBytes;
+    Import2DResult result = ext == "dxf" ? ImportDxf(spec) : ImportSvg(spec);
+    if (facets_ == OpenScadFacets::kExact) {
+      // Read again with the curves divided to the exact mode's deviation for this drawing.
+      Bounds2 b;
+      for (const std::vector<Vec2>& path : result.paths)
+        for (const Vec2& p : path) b.Extend(p);
+      if (!b.Empty()) {
+        spec.maxDeviation = ExactDeviation((b.hi - b.lo).maxCoeff());
+        result = ext == "dxf" ? ImportDxf(spec) : ImportSvg(spec);
+      }
+    }
+    for (const auto& [where, message] : result.warnings) builder_.Warn(where, message);
+    Polygons2 region = SanitizePaths(result.paths, result.fill);
+    if (!region.paths.empty()) out.shape = Shape2::Polygon(std::move(region.paths));
+    return out;
+  }
+
+  // ---- extrusions ----
+
+  // The extrusion's number of vertices, bounded before a mesh is made.
+  static uint64_t PathVertices(const Polygons2& p) {
+    uint64_t n = 0;
+    for (const std::vector<Vec2>& path : p.paths) n += path.size();
+    return n;
+  }
+
+  NodePtr BuildLinearExtrude(const Statement& s) {
+    Args a(s,
+           {"height", "center", "convexity", "twist", "slices", "scale", "$fn", "$fa", "$fs",
+            "file", "layer", "origin"},
+           path_, &builder_);
+    for (const char* old : {"file", "layer", "origin"})
+      if (a.Has(old))
+        Fail(s, std::string("linear_extrude(): '") + old +
+                    "' (reading a file in linear_extrude) is deprecated in OpenSCAD and not read "
+                    "by csgrt: extrude a child import() instead");
+    const double height = a.Number("height", 100);  // OpenSCAD 2021's default
+    const bool center = a.Bool("center", false);
+    const double twist = a.Number("twist", 0);
+    const double slices = a.Number("slices", 0);
+    Vec2 scale(1, 1);
+    if (const Value* v = a.Get("scale")) {
+      if (v->kind == Value::Kind::kNumber) {
+        scale = Vec2::Constant(v->number);
+      } else {
+        const std::vector<double> k = a.Numbers(*v, "scale", 2, 2);
+        scale = Vec2(k[0], k[1]);
+      }
+    }
+    if (!std::isfinite(height)) Fail(s, "linear_extrude(): the height must be finite");
+    if (!std::isfinite(twist)) Fail(s, "linear_extrude(): the twist must be finite");
+    if (!scale.allFinite()) Fail(s, "linear_extrude(): the scale must be finite");
+    if (!(slices >= 0) || slices > 1e9) Fail(s, "linear_extrude(): slices must be from 1 up");
+    scale = scale.cwiseMax(0.0);  // OpenSCAD takes a negative scale as 0
+    Shape2Ptr profile = Profile(s);
+    if (!profile || !(height > 0)) return nullptr;  // OpenSCAD: nothing
+    return Extrude(profile, height, center, scale, twist, static_cast<int>(slices), a.Resolution(),
+                   s.line, s.col);
+  }
+
+  NodePtr Extrude(const Shape2Ptr& profile, double height, bool center, const Vec2& scale,
+                  double twist, int slices, const OpenScadResolution& res, int line, int col) {
+    const SourceLoc where = Origin(line, col);
+    const bool faceted = facets_ == OpenScadFacets::kOpenScad;
+    const bool exactWalls = twist == 0 || scale.x() == scale.y();
+    if (!faceted && exactWalls)
+      return builder_.Primitive(where, [&] {
+        return std::make_shared<LinearExtrude>(ExactProfile(profile), height, center, scale, twist);
+      });
+    if (!faceted)
+      builder_.NotRendered(where, "linear_extrude twist with unequal scale",
+                           "its walls are not exact: drawn with OpenSCAD's slices");
+    const Polygons2 polygons =
+        faceted ? OpenScadPolygons(profile)
+                : FlattenedPolygons(
+                      profile,
+                      ExactDeviation((LeafBounds(profile).hi - LeafBounds(profile).lo).maxCoeff()));
+    if (polygons.paths.empty()) return nullptr;
+    // Slices OpenSCAD would choose are bounded by the fragments of the profile's extent.
+    const Bounds2 b = polygons.Bounds();
+    const double radius = std::fmax(b.lo.cwiseAbs().maxCoeff(), b.hi.cwiseAbs().maxCoeff());
+    const uint64_t maxSlices =
+        slices > 0
+            ? uint64_t(slices)
+            : uint64_t(OpenScadFragments(radius, res)) * uint64_t(std::fabs(twist) / 360 + 1) + 2;
+    const uint64_t vertices = PathVertices(polygons) * (maxSlices + 1);
+    builder_.CheckMeshSize(vertices, 2 * vertices, where, "linear_extrude()");
+    return builder_.SolidMesh(
+        OpenScadLinearExtrudeMesh(polygons, height, center, slices, twist, scale, res), where,
+        "linear_extrude()");
+  }
+
+  NodePtr BuildRotateExtrude(const Statement& s) {
+    Args a(s, {"angle", "convexity", "$fn", "$fa", "$fs"}, path_, &builder_);
+    double angle = a.Number("angle", 360);
+    if (!std::isfinite(angle)) Fail(s, "rotate_extrude(): the angle must be finite");
+    if (angle > 360 || angle < -360) angle = 360;  // as OpenSCAD 2021 clamps it
+    Shape2Ptr profile = Profile(s);
+    if (!profile || angle == 0) return nullptr;  // OpenSCAD: nothing
+    const OpenScadResolution res = a.Resolution();
+    if (facets_ == OpenScadFacets::kExact && !DeliberatePolygon(a))
+      return builder_.Primitive(
+          Origin(s), [&] { return std::make_shared<RotateExtrude>(ExactProfile(profile), angle); });
+    const Polygons2 polygons = OpenScadPolygons(profile);
+    if (polygons.paths.empty()) return nullptr;
+    const Bounds2 b = polygons.Bounds();
+    if (b.lo.x() < 0 && b.hi.x() > 0) {
+      char range[96];
+      std::snprintf(range, sizeof range, "%.2f -> %.2f", b.lo.x(), b.hi.x());
+      Fail(s, std::string("all points for rotate_extrude() must have the same X coordinate sign "
+                          "(range is ") +
+                  range + ")");
+    }
+    const double radius = std::fmax(-b.lo.x(), b.hi.x());
+    const uint64_t vertices =
+        PathVertices(polygons) * (uint64_t(OpenScadFragments(radius, res)) + 1);
+    builder_.CheckMeshSize(vertices, 2 * vertices, Origin(s), "rotate_extrude()");
+    return builder_.SolidMesh(OpenScadRotateExtrudeMesh(polygons, angle, res), Origin(s),
+                              "rotate_extrude()");
+  }
+
   const std::string& path_;
   OpenScadFacets facets_;
+  int polygonMaxFn_;
   SceneBuilder& builder_;
 };
 
 }  // namespace
 
-Scene ReadOpenScadCsg(const std::string& text, const std::string& path, OpenScadFacets facets,
-                      const SceneLimits& limits) {
+Scene ReadOpenScadCsg(const std::string& text, const std::string& path,
+                      const OpenScadOptions& options, const SceneLimits& limits) {
   SceneBuilder sceneBuilder(path, "openscad", limits);
   Scene& scene = sceneBuilder.scene();
   scene.linearOutput = true;  // OpenSCAD's colours are shown as they are
@@ -897,11 +1337,18 @@ Scene ReadOpenScadCsg(const std::string& text, const std::string& path, OpenScad
   base.name = "openscad-default";
   base.diffuse = Vec3(0xf9, 0xd7, 0x2c) / 255.0;
   sceneBuilder.AddMaterial(base);
-  Builder builder(path, facets, sceneBuilder);
+  Builder builder(path, options, sceneBuilder);
   scene.root = builder.BuildRoot(top);
   if (scene.root && scene.root->material == kNoMaterial) scene.root->material = 0;
   SetOpenScadDefaults(scene);
   return sceneBuilder.Finish();
+}
+
+Scene ReadOpenScadCsg(const std::string& text, const std::string& path, OpenScadFacets facets,
+                      const SceneLimits& limits) {
+  OpenScadOptions options;
+  options.facets = facets;
+  return ReadOpenScadCsg(text, path, options, limits);
 }
 
 Scene LoadOpenScadCsgFile(const std::string& path, OpenScadFacets facets,

@@ -26,10 +26,20 @@ enum class OpenScadFacets { kExact, kOpenScad };
 // "exact" or "openscad"; throws std::invalid_argument for anything else.
 OpenScadFacets ParseOpenScadFacets(const std::string& name);
 
+struct OpenScadOptions {
+  OpenScadFacets facets = OpenScadFacets::kExact;
+  // In the exact mode, a circle, sphere, cylinder or rotate_extrude with an explicit $fn from 1
+  // to this keeps OpenSCAD's polygon (a $fn = 6 cylinder is a hexagonal prism); 0: every curve
+  // is exact.
+  int polygonMaxFn = 12;
+};
+
 // Parses .csg text; `path` names it in error messages (FILE:LINE:COL) and in scene.path.
 // The scene gets OpenSCAD's default look: the Cornfield colours, two lights that follow the
 // camera, and the default camera of `openscad -o x.png` (render/readers/openscad_camera.h), 512 x
 // 512.
+Scene ReadOpenScadCsg(const std::string& text, const std::string& path,
+                      const OpenScadOptions& options, const SceneLimits& limits = {});
 Scene ReadOpenScadCsg(const std::string& text, const std::string& path,
                       OpenScadFacets facets = OpenScadFacets::kExact,
                       const SceneLimits& limits = {});
