@@ -62,6 +62,26 @@ void PolyMul(const double (&a)[N], const double (&b)[M], double (&c)[N + M - 1])
 }
 }  // namespace
 
+// The origin is moved to the ray's closest approach to the solid's centre, so the 2-D line's
+// coordinates are of the solid's size (moving it to a cap plane instead costs eps |shift d| in
+// every coordinate, far too much for a ray nearly parallel to the caps). With a scale the new
+// origin must stay between the caps, where sigma is within [min(1, scale), max(1, scale)].
+double LinearExtrude::OriginShift(const Ray& ray) const {
+  const Vec3& d = ray.d;
+  // A straight prism needs no shift: its caps and axis-parallel walls are then met at the same
+  // quotients a box's faces are.
+  if (slope_ == 0 && slopeY_ == 0 && phiRate_ == 0) return 0;
+  double shift = (bounds_.Center() - ray.o).dot(d) / d.squaredNorm();
+  if (slope_ != 0 || slopeY_ != 0) {
+    if (d.z() == 0) return shift;
+    const double tb = (z0_ - ray.o.z()) / d.z(), tt = (z1_ - ray.o.z()) / d.z();
+    const double mid = (0.5 * (z0_ + z1_) - ray.o.z()) / d.z();
+    // Beyond the slab: its mid-height crossing, which keeps sigma well inside its range.
+    if (!(shift > std::fmin(tb, tt) && shift < std::fmax(tb, tt))) shift = mid;
+  }
+  return std::isfinite(shift) ? shift : 0;
+}
+
 void LinearExtrude::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) const {
   out.clear();
   if (!ray.IsValid()) return;
@@ -72,9 +92,7 @@ void LinearExtrude::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList&
     TwistedSpans(ray, range, leaf, out);
     return;
   }
-  // Move the origin to the ray's crossing of the mid-height plane, so sigma there is well
-  // inside (0, 1] or [1, scale] and the 2-D line's coordinates are of the solid's size.
-  const double shift = d.z() != 0 ? (0.5 * (z0_ + z1_) - ray.o.z()) / d.z() : 0;
+  const double shift = OriginShift(ray);
   const Vec3 o = ray.o + shift * d;
   SpanList& slab = tSlab;
   slab.clear();
@@ -365,7 +383,7 @@ void LinearExtrude::TwistTrace::Leaf(const void* ctx, uint32_t leaf, SpanList& o
 
 void LinearExtrude::TwistedSpans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) const {
   const Vec3& d = ray.d;
-  const double shift = (0.5 * (z0_ + z1_) - ray.o.z()) / d.z();
+  const double shift = OriginShift(ray);
   const Vec3 o = ray.o + shift * d;
   const Ray shifted{o, d};
   double tb = (z0_ - o.z()) / d.z(), tt = (z1_ - o.z()) / d.z();

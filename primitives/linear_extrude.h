@@ -68,6 +68,7 @@ class LinearExtrude final : public Primitive {
   Tessellation Tessellate(int level, TessellationSide side, const Bounds3& clip) const override;
 
  private:
+  double OriginShift(const Ray& ray) const;
   double Sigma(double z) const { return 1 + slope_ * (z - z0_); }
   double SigmaY(double z) const { return 1 + slopeY_ * (z - z0_); }
   // The angle the point at height z is turned by to land in the profile (the inverse of the

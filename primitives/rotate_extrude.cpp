@@ -79,6 +79,40 @@ struct RotateExtrude::Trace {
     return uz;
   }
 
+  // The crossing u of the trace with the edge's line, refined from the estimate u by Newton
+  // steps on the trace's distance to the line in whichever of r or z the edge is steeper in
+  // (F(u) = R(u) - r_edge(z(u)) or z(u) - z_edge(R(u))). The estimate carries the roundings of
+  // the edge parameter and of the point's (r, z), many near an apex on the axis; F is evaluated
+  // directly from the ray, so a step leaves F's own rounding only. A step that does not
+  // decrease |F| (a tangent, or no root nearby) is not taken, which keeps the estimate.
+  double Polish(double u, double ra, double za, double dr, double dzE) const {
+    const bool byZ = std::abs(dr) <= std::abs(dzE);  // r as a function of z along the edge
+    const double k = byZ ? dr / dzE : dzE / dr;
+    auto f = [&](double x, double* slope) {
+      const double r = R(x), z = z0 + dz * x;
+      const double dR = r > 0 ? a * x / r : 0;
+      if (byZ) {
+        *slope = dR - k * dz;
+        return r - (ra + k * (z - za));
+      }
+      *slope = dz - k * dR;
+      return z - (za + k * (r - ra));
+    };
+    double slope = 0;
+    double fu = f(u, &slope);
+    for (int step = 0; step < 3 && fu != 0; ++step) {
+      if (!(std::abs(slope) > 0)) break;
+      const double next = u - fu / slope;
+      double nextSlope = 0;
+      const double fn = f(next, &nextSlope);
+      if (!(std::abs(fn) < std::abs(fu))) break;
+      u = next;
+      fu = fn;
+      slope = nextSlope;
+    }
+    return u;
+  }
+
   void PolygonLeaf(uint32_t first, uint32_t count, SpanList& out) const {
     auto& crossings = tCrossings;
     crossings.clear();
@@ -148,7 +182,7 @@ struct RotateExtrude::Trace {
       }
       for (int k = 0; k < n; ++k) {
         const double r = ra + roots[k] * dr, z = za + roots[k] * dzE;
-        crossings.emplace_back(UAt(std::max(r, 0.0), z), first + i);
+        crossings.emplace_back(Polish(UAt(std::max(r, 0.0), z), ra, za, dr, dzE), first + i);
       }
     }
     std::sort(crossings.begin(), crossings.end());

@@ -78,5 +78,6 @@ void AddConeCases(std::vector<StabilityCase>& out);
 void AddTorusCases(std::vector<StabilityCase>& out);
 void AddMeshCases(std::vector<StabilityCase>& out);
 void AddSceneCases(std::vector<StabilityCase>& out);
+void AddExtrudeCases(std::vector<StabilityCase>& out);
 
 }  // namespace csgrt::stability

@@ -262,6 +262,7 @@ const std::vector<StabilityCase>& StabilityCases() {
     stability::AddSceneCases(v);
     stability::AddTreeCases(v);
     stability::AddBadNumberCases(v);
+    stability::AddExtrudeCases(v);
     return v;
   }();
   return cases;

@@ -312,7 +312,8 @@ void Profile2D::LeafLineSpans(uint32_t leaf, const Vec2& o, const Vec2& d, SpanL
     // In the unit circle's frame: |p + w d'|^2 = 1, solved from the closest approach to the
     // centre, where it is w = w0 +- sqrt((1 - |p|)(1 + |p|)) / |d'| with no cancellation.
     const ProfileElement& e = data_->elements[l.first];
-    const Vec2 oc = e.inv * (o - e.c);
+    const double s0 = (e.c - o).dot(d) / dd;  // from the closest approach to the centre
+    const Vec2 oc = e.inv * (o + s0 * d - e.c);
     const Vec2 dc = e.inv * d;
     const double d2 = dc.squaredNorm();
     if (!(d2 > 0)) return;
@@ -321,29 +322,45 @@ void Profile2D::LeafLineSpans(uint32_t leaf, const Vec2& o, const Vec2& d, SpanL
     const double h2 = (1 - p) * (1 + p);
     if (!(h2 > 0)) return;  // a miss or a tangent touch
     const double h = std::sqrt(h2 / d2);
-    out.Append(Boundary{w0 - h, 0, l.first}, Boundary{w0 + h, 0, l.first});
+    out.Append(Boundary{s0 + (w0 - h), 0, l.first}, Boundary{s0 + (w0 + h), 0, l.first});
     return;
   }
   // A polygon: the parity of edge crossings. Each vertex's side of the line is computed from
   // its own coordinates only, so the two edges at a vertex agree on it and the count is even;
   // a vertex exactly on the line counts as the positive side (a symbolic shift of the line),
   // and an edge along the line crosses nothing.
+  // Crossings are computed from the line's closest approach to the leaf's centre, so their
+  // coordinates stay of the polygon's size however far o is.
+  Bounds2 lb;
+  for (uint32_t i = 0; i < l.count; ++i) lb.Extend(data_->elements[l.first + i].a);
+  const double s0 = (lb.Center() - o).dot(d) / dd;
+  const Vec2 os = o + s0 * d;
   auto& crossings = tCrossings;
   crossings.clear();
   for (uint32_t i = 0; i < l.count; ++i) {
     const ProfileElement& e = data_->elements[l.first + i];
-    const Vec2 ao = e.a - o, bo = e.b - o;
+    const Vec2 ao = e.a - os, bo = e.b - os;
     const double sa = Cross(d, ao), sb = Cross(d, bo);
     if ((sa >= 0) == (sb >= 0)) continue;
-    const double pa = ao.dot(d), pb = bo.dot(d);
+    // An axis-parallel edge is met at one quotient, (x - o.x) / d.x, the one a box's slab or
+    // a cap plane computes: solids that share such a face (a square's extrusion on a cube) then
+    // meet at bit-identical t, with no seam between them.
     double w;
-    if (sa == 0)
-      w = pa;
-    else if (sb == 0)
-      w = pb;
-    else
-      w = pa + (pb - pa) * (sa / (sa - sb));
-    crossings.emplace_back(w / dd, l.first + i);
+    if (e.a.x() == e.b.x() && d.x() != 0) {
+      w = (e.a.x() - o.x()) / d.x();
+    } else if (e.a.y() == e.b.y() && d.y() != 0) {
+      w = (e.a.y() - o.y()) / d.y();
+    } else {
+      const double pa = ao.dot(d), pb = bo.dot(d);
+      if (sa == 0)
+        w = pa;
+      else if (sb == 0)
+        w = pb;
+      else
+        w = pa + (pb - pa) * (sa / (sa - sb));
+      w = s0 + w / dd;
+    }
+    crossings.emplace_back(w, l.first + i);
   }
   std::sort(crossings.begin(), crossings.end());
   for (size_t i = 0; i + 1 < crossings.size(); i += 2)
@@ -375,17 +392,15 @@ void Profile2D::Spans(const Vec2& o, const Vec2& d, uint32_t leaf, SpanList& out
   }
   const Bounds2 b = Bounds();
   if (b.Empty()) return;
-  // Crossings are computed from the line's closest approach to the region's centre, so their
-  // coordinates stay of the region's size however far o is.
   const double s0 = (b.Center() - o).dot(d) / dd;
-  const LineCtx ctx{this, o + s0 * d, d};
+  const Vec2 os = o + s0 * d;  // for the normals: of the region's size
+  const LineCtx ctx{this, o, d};
   Evaluate(LineLeaf, &ctx, out);
   for (Span& sp : out) {
     for (Boundary* bd : {&sp.in, &sp.out}) {
-      bd->t += s0;
       if (!bd->IsSurface()) continue;
       const uint32_t e = bd->face;
-      const double dn = ElementNormal(ctx.o + (bd->t - s0) * d, e).dot(d);
+      const double dn = ElementNormal(os + (bd->t - s0) * d, e).dot(d);
       const bool flip = bd == &sp.in ? dn > 0 : dn < 0;
       bd->leaf = leaf;
       bd->face = 2 * e + (flip ? 1 : 0);
