@@ -57,6 +57,8 @@ std::vector<GoldenCase> Cases() {
       {"torus-floor", TorusOnFloor, 0.005},
       {"ortho-sphere", [] { return OrthoSphere(1.0, 2.5, 120); }, 0.002},
       {"example-classic", [] { return FromExample("classic.json"); }, 0.002},
+      // Helicoidal walls (twist with scale) found by root isolation, and a revolved profile.
+      {"openscad-twisted-vase", [] { return FromExample("openscad/twisted_vase.csg"); }, 0.005},
   };
   for (const SceneEntry& s : scenes)
     for (RenderMode m : modes)
