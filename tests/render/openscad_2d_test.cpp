@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <random>
 #include <string>
@@ -12,8 +13,11 @@
 #include "csg/base/input_error.h"
 #include "csg/tree.h"
 #include "primitives/profile/profile2d.h"
+#include "render/readers/mesh_io.h"
 #include "render/readers/openscad_csg.h"
+#include "render/readers/openscad_scad.h"
 #include "render/readers/scene_load.h"
+#include "render/with_openscad.h"
 
 namespace csgrt {
 namespace {
@@ -325,6 +329,54 @@ TEST(OpenScad2D, ErrorsAreLocated) {
               1, 78, "a path index must be a whole number from 0 to 3 - 1");
   ExpectError("linear_extrude(height = inf) square(1);", 1, 1, "the height must be finite");
   ExpectError("linear_extrude(1) text(\"a\", halign = 3);", 1, 38, "expected a string for halign");
+}
+
+// ---- The faceted mode against openscad's own STL ------------------------------------------
+
+class OpenScad2DFaceted : public WithOpenScad {
+ protected:
+  // The model through openscad (.scad to STL) and through csgrt (.scad to .csg by openscad, then
+  // csgrt's --facets=openscad), compared on random rays.
+  void Compare(const std::string& model, int rays = 1500) {
+    SCOPED_TRACE(model);
+    std::ofstream(Path("m.scad")) << model << "\n";
+    ASSERT_TRUE(RunOpenScad("-o " + Path("m.stl") + " " + Path("m.scad")));
+    const Scene scene = LoadOpenScadScadFile(Path("m.scad"), OpenScadFacets::kOpenScad);
+    CompareWithStl(scene, LoadMesh(Path("m.stl")), rays, 5);
+  }
+};
+
+TEST_F(OpenScad2DFaceted, LinearExtrudeForms) {
+  Compare("linear_extrude(10) square(5);");
+  Compare("linear_extrude(height = 6, center = true, scale = [2, 0.5]) circle(3);");
+  Compare("linear_extrude(height = 5, twist = 90, slices = 3) square([4, 2]);");
+  Compare(
+      "linear_extrude(height = 8, twist = -200, scale = 0.3, $fn = 9) translate([1, 0]) "
+      "circle(2);");  // slices chosen by openscad
+  Compare("linear_extrude(height = 4, scale = 0) square(3, center = true);");
+}
+
+TEST_F(OpenScad2DFaceted, RotateExtrudeForms) {
+  Compare("rotate_extrude($fn = 7) translate([3, 0]) circle(1, $fn = 5);");
+  Compare("rotate_extrude(angle = 90, $fn = 12) translate([5, 0]) square([1, 2]);");
+  Compare("rotate_extrude(angle = -135) polygon([[1, 0], [4, 0], [2, 3]]);");
+  Compare("rotate_extrude() translate([-6, 0]) circle(2);");  // the x <= 0 side
+}
+
+TEST_F(OpenScad2DFaceted, TwoDBooleansPolygonsAndOffsets) {
+  Compare(
+      "linear_extrude(2) difference() { square(10, center = true); circle(3); "
+      "translate([4, 4]) circle(2); }");
+  Compare("linear_extrude(2) intersection() { square(6); translate([3, 3]) circle(4); }");
+  Compare(
+      "linear_extrude(2) polygon([[0, 0], [6, 0], [6, 6], [0, 6], [2, 2], [4, 2], [4, 4], "
+      "[2, 4]], paths = [[0, 1, 2, 3], [4, 5, 6, 7]]);");
+  Compare("linear_extrude(2) polygon([[0, 0], [4, 4], [4, 0], [0, 4]]);");  // self-crossing
+  Compare("linear_extrude(2) offset(r = 1, $fn = 8) square(4);");
+  Compare("linear_extrude(2) offset(delta = 1) polygon([[0, 0], [5, 0], [2, 4]]);");
+  Compare("linear_extrude(2) offset(delta = 1, chamfer = true) square(4);");
+  Compare("linear_extrude(2) offset(r = -1) square(6);");
+  Compare("linear_extrude(2) rotate(30) scale([2, 1]) circle(2, $fn = 10);");
 }
 
 }  // namespace
