@@ -1,17 +1,22 @@
 // The OpenSCAD .csg reader: the flattened CSG tree that `openscad model.scad -o model.csg` writes
-// (syntax in render/readers/openscad-csg.md), read into a csgrt::Scene.
+// (syntax and every argument's effect in render/readers/openscad-csg.md), read into a
+// csgrt::Scene.
 //
-//   cube, sphere, cylinder (r/r1/r2/d/d1/d2, center), polyhedron (faces clockwise seen from
-//   outside, any polygon size), multmatrix, union, difference, intersection, group, render,
+//   3-D: cube, sphere, cylinder (r/r1/r2/d/d1/d2, center), polyhedron (faces clockwise seen from
+//   outside, any polygon size), import of STL/OFF/OBJ; 2-D: square, circle, polygon (paths,
+//   even-odd), offset, text, import of DXF/SVG (render/readers/shapes2d/); linear_extrude and
+//   rotate_extrude of 2-D children; multmatrix, union, difference, intersection, group, render,
 //   color (becomes a material named by its rgba), and for hand-written files translate, rotate,
 //   scale and mirror. Modifiers: `%` (background) and `*` (disable) drop their subtree from the
 //   solid, `#` (highlight) keeps it unchanged, `!` (root) makes the first such subtree, without
-//   its ancestors, the whole model: what OpenSCAD's own dump does with them.
+//   its ancestors, the whole model: what OpenSCAD's own dump does with them. Mixed 2-D and 3-D
+//   children are dropped with OpenSCAD's warnings.
 //
-// Anything else (hull, minkowski, the extrusions, resize, 2-D nodes, import, ...) is an
-// InputError naming the node and its line. Spheres and cylinders are true quadrics by default;
-// with facets == kOpenScad they are tessellated exactly as OpenSCAD 2021 does
-// (render/readers/openscad_facets.h), so their spans match the mesh OpenSCAD exports.
+// hull, minkowski, resize, projection, surface are an InputError naming the node and its line.
+// Curves are exact by default (quadrics, ellipses, tori, helicoidal walls) but a small explicit
+// $fn (OpenScadOptions::polygonMaxFn); with facets == kOpenScad everything is tessellated
+// exactly as OpenSCAD 2021 does (render/readers/openscad_facets.h, shapes2d/polygons.h), so the
+// spans match the mesh OpenSCAD exports.
 #pragma once
 
 #include <string>
