@@ -1,0 +1,294 @@
+// import() of DXF and SVG files, compared with the STL Debian's openscad 2021 exports from
+// linear_extrude(1) of the same import: equal bounds and equal area of the bottom cap.
+#include "render/readers/shapes2d/import2d.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "csg/base/input_error.h"
+#include "tests/render/scratch_files.h"
+
+namespace csgrt {
+namespace {
+
+const std::string kData = std::string(CSGRT_SOURCE_DIR) + "/tests/data/openscad/import2d/";
+
+bool HaveOpenScad() { return std::system("openscad --version > /dev/null 2>&1") == 0; }
+
+struct Measure {
+  Bounds2 bounds;
+  double area = 0;
+};
+
+// The bottom cap (z = 0) of openscad's ASCII STL: its bounds and area.
+Measure MeasureStl(const std::string& path) {
+  std::ifstream in(path);
+  std::string word;
+  std::vector<Eigen::Vector3d> tri;
+  Measure m;
+  while (in >> word) {
+    if (word != "vertex") continue;
+    Eigen::Vector3d v;
+    in >> v.x() >> v.y() >> v.z();
+    tri.push_back(v);
+    if (tri.size() < 3) continue;
+    bool bottom = true;
+    for (const auto& p : tri) bottom = bottom && std::fabs(p.z()) < 1e-9;
+    if (bottom) {
+      for (const auto& p : tri) m.bounds.Extend(Vec2(p.x(), p.y()));
+      const Vec2 a = tri[1].head<2>() - tri[0].head<2>(), b = tri[2].head<2>() - tri[0].head<2>();
+      m.area += std::fabs(a.x() * b.y() - a.y() * b.x()) / 2;
+    }
+    tri.clear();
+  }
+  return m;
+}
+
+double SignedArea(const std::vector<Vec2>& p) {
+  double a = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec2& u = p[i];
+    const Vec2& v = p[(i + 1) % p.size()];
+    a += u.x() * v.y() - v.x() * u.y();
+  }
+  return a / 2;
+}
+
+bool Inside(const std::vector<Vec2>& poly, const Vec2& q) {
+  bool in = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Vec2 &a = poly[i], &b = poly[j];
+    if ((a.y() > q.y()) != (b.y() > q.y()) &&
+        q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
+      in = !in;
+  }
+  return in;
+}
+
+// The area the paths fill, for paths that nest without crossing: even-odd by nesting depth
+// (for a set united as nonzero, holes are already clockwise and depth gives the same answer).
+Measure MeasurePaths(const Paths2& paths) {
+  Measure m;
+  for (size_t i = 0; i < paths.size(); ++i) {
+    for (const Vec2& v : paths[i]) m.bounds.Extend(v);
+    int depth = 0;
+    for (size_t j = 0; j < paths.size(); ++j)
+      if (j != i && Inside(paths[j], paths[i][0])) ++depth;
+    m.area += (depth % 2 ? -1 : 1) * std::fabs(SignedArea(paths[i]));
+  }
+  return m;
+}
+
+class Import2DTest : public testing::ScratchFiles {
+ protected:
+  Import2DTest() : ScratchFiles("import2d") {}
+
+  // openscad's bottom cap of linear_extrude(1) import(args).
+  Measure OpenScad(const std::string& args) {
+    const std::string scad = Write("m.scad", "linear_extrude(1) import(" + args + ");\n");
+    const std::string stl = (dir_ / "m.stl").string();
+    const std::string cmd = "openscad -o '" + stl + "' '" + scad + "' > /dev/null 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return MeasureStl(stl);
+  }
+
+  static void ExpectSame(const Measure& ours, const Measure& theirs) {
+    // openscad writes 6 significant digits: bounds agree to that, within 1e-6 for round values.
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_NEAR(ours.bounds.lo[k], theirs.bounds.lo[k],
+                  std::max(1e-6, 5e-6 * std::fabs(theirs.bounds.lo[k])));
+      EXPECT_NEAR(ours.bounds.hi[k], theirs.bounds.hi[k],
+                  std::max(1e-6, 5e-6 * std::fabs(theirs.bounds.hi[k])));
+    }
+    EXPECT_NEAR(ours.area, theirs.area, 2e-5 * theirs.area + 1e-6);
+  }
+};
+
+std::string Q(const std::string& s) { return "\"" + s + "\""; }
+
+TEST_F(Import2DTest, DxfAllLayersMatchesOpenScad) {
+  if (!HaveOpenScad()) GTEST_SKIP() << "openscad is not on the PATH";
+  Import2DSpec spec;
+  spec.path = kData + "shapes.dxf";
+  const Import2DResult r = ImportDxf(spec);
+  EXPECT_EQ(r.fill, FillRule::kEvenOdd);
+  ExpectSame(MeasurePaths(r.paths), OpenScad(Q(spec.path)));
+  // The SPLINE is dropped with a warning at its line, as openscad warns; the open polyline
+  // is closed, with a warning.
+  bool spline = false, open = false;
+  for (const auto& [loc, msg] : r.warnings) {
+    if (msg.find("SPLINE") != std::string::npos) spline = loc.line > 0;
+    if (msg.find("open outline") != std::string::npos) open = loc.line > 0;
+  }
+  EXPECT_TRUE(spline);
+  EXPECT_TRUE(open);
+}
+
+TEST_F(Import2DTest, DxfLayerOriginScaleMatchOpenScad) {
+  if (!HaveOpenScad()) GTEST_SKIP() << "openscad is not on the PATH";
+  const std::string file = kData + "shapes.dxf";
+  for (const char* layer : {"A", "B", "C", "D"}) {
+    Import2DSpec spec;
+    spec.path = file;
+    spec.layer = layer;
+    ExpectSame(MeasurePaths(ImportDxf(spec).paths), OpenScad(Q(file) + ", layer = " + Q(layer)));
+    spec.origin = Vec2(3, 4);
+    spec.scale = 2;
+    ExpectSame(MeasurePaths(ImportDxf(spec).paths),
+               OpenScad(Q(file) + ", layer = " + Q(layer) + ", origin = [3, 4], scale = 2"));
+  }
+}
+
+TEST_F(Import2DTest, DxfResolutionMatchesOpenScad) {
+  if (!HaveOpenScad()) GTEST_SKIP() << "openscad is not on the PATH";
+  Import2DSpec spec;
+  spec.path = kData + "shapes.dxf";
+  spec.layer = "A";
+  spec.res.fn = 7;
+  ExpectSame(MeasurePaths(ImportDxf(spec).paths),
+             OpenScad(Q(spec.path) + ", layer = \"A\", $fn = 7"));
+  spec.res = OpenScadResolution{0, 5, 0.5};
+  ExpectSame(MeasurePaths(ImportDxf(spec).paths),
+             OpenScad(Q(spec.path) + ", layer = \"A\", $fa = 5, $fs = 0.5"));
+}
+
+TEST_F(Import2DTest, DxfExampleFromOpenScad) {
+  const std::string file = "/usr/share/openscad/examples/Old/example008.dxf";
+  if (!HaveOpenScad() || !std::filesystem::exists(file)) GTEST_SKIP() << "no openscad examples";
+  for (const char* layer : {"G", "E", "B", "X"}) {
+    Import2DSpec spec;
+    spec.path = file;
+    spec.layer = layer;
+    ExpectSame(MeasurePaths(ImportDxf(spec).paths), OpenScad(Q(file) + ", layer = " + Q(layer)));
+  }
+}
+
+TEST_F(Import2DTest, DxfMaxDeviationBoundsTheChordError) {
+  Import2DSpec spec;
+  spec.path = kData + "shapes.dxf";
+  spec.layer = "A";
+  spec.maxDeviation = 1e-3;
+  const Measure m = MeasurePaths(ImportDxf(spec).paths);
+  // Square 20x20 minus a circle of radius 5, plus a half disc of radius 8 and its chord: the
+  // chords lose at most perimeter * deviation of the true area.
+  const double exact = 400 - M_PI * 25 + M_PI * 64 / 2;
+  EXPECT_LT(m.area, exact + 1e-9);
+  EXPECT_GT(m.area, exact - (2 * M_PI * 5 + M_PI * 8) * 1e-3);
+}
+
+TEST_F(Import2DTest, SvgMatchesOpenScad) {
+  if (!HaveOpenScad()) GTEST_SKIP() << "openscad is not on the PATH";
+  Import2DSpec spec;
+  spec.path = kData + "shapes.svg";
+  const Import2DResult r = ImportSvg(spec);
+  ExpectSame(MeasurePaths(r.paths), OpenScad(Q(spec.path)));
+  spec.center = true;
+  ExpectSame(MeasurePaths(ImportSvg(spec).paths), OpenScad(Q(spec.path) + ", center = true"));
+}
+
+TEST_F(Import2DTest, SvgDpiAndUnitsMatchOpenScad) {
+  if (!HaveOpenScad()) GTEST_SKIP() << "openscad is not on the PATH";
+  Import2DSpec spec;
+  spec.path = kData + "plain.svg";
+  // width="72" without a unit is 72 / dpi inches: 25.4 mm at the default 72 dpi.
+  const Measure at72 = MeasurePaths(ImportSvg(spec).paths);
+  ExpectSame(at72, OpenScad(Q(spec.path)));
+  spec.dpi = 96;
+  ExpectSame(MeasurePaths(ImportSvg(spec).paths), OpenScad(Q(spec.path) + ", dpi = 96"));
+  spec.dpi = 25.4;
+  ExpectSame(MeasurePaths(ImportSvg(spec).paths), OpenScad(Q(spec.path) + ", dpi = 25.4"));
+}
+
+TEST_F(Import2DTest, SvgPageMapIndependently) {
+  // 36 x 18 user units at (8, 8) on a 72-unit page with no viewBox: scale 1 (OpenSCAD maps
+  // user units to mm only through a viewBox), y flipped about the page height 25.4 mm.
+  const std::string file = Write("r.svg",
+                                 "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"72\" "
+                                 "height=\"72\"><rect x=\"8\" y=\"8\" width=\"36\" "
+                                 "height=\"18\"/></svg>");
+  Import2DSpec spec;
+  spec.path = file;
+  const Measure m = MeasurePaths(ImportSvg(spec).paths);
+  EXPECT_NEAR(m.area, 36 * 18, 1e-6);
+  EXPECT_NEAR(m.bounds.lo.x(), 8, 1e-4);
+  EXPECT_NEAR(m.bounds.hi.y(), 25.4 - 8, 1e-4);
+  // With a viewBox, 72 user units span 72 / dpi inches.
+  const std::string vb = Write("v.svg",
+                               "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"72\" "
+                               "height=\"72\" viewBox=\"0 0 72 72\"><rect x=\"0\" y=\"0\" "
+                               "width=\"72\" height=\"36\"/></svg>");
+  spec.path = vb;
+  spec.dpi = 144;
+  const Measure v = MeasurePaths(ImportSvg(spec).paths);
+  EXPECT_NEAR(v.area, 12.7 * 6.35, 1e-3);
+  spec.center = true;
+  const Measure c = MeasurePaths(ImportSvg(spec).paths);
+  EXPECT_NEAR(c.bounds.lo.x(), -6.35, 1e-4);
+  EXPECT_NEAR(c.bounds.hi.y(), 3.175, 1e-4);
+}
+
+TEST_F(Import2DTest, MissingFilesAreInputErrors) {
+  Import2DSpec spec;
+  spec.path = (dir_ / "none.dxf").string();
+  EXPECT_THROW(ImportDxf(spec), InputError);
+  spec.path = (dir_ / "none.svg").string();
+  EXPECT_THROW(ImportSvg(spec), InputError);
+}
+
+TEST_F(Import2DTest, MalformedSvgIsAnInputErrorAtItsLine) {
+  Import2DSpec spec;
+  spec.path = Write("bad.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\">\n<rect x=\"1\"\n<g>\n");
+  try {
+    ImportSvg(spec);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), spec.path);
+    EXPECT_GE(e.line(), 2);
+  }
+  spec.path =
+      Write("badpath.svg",
+            "<svg xmlns=\"http://www.w3.org/2000/svg\">\n\n<path d=\"M 0 0 L 1 x\"/></svg>");
+  try {
+    ImportSvg(spec);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+  }
+  spec.path = Write("notsvg.svg", "<html/>");
+  EXPECT_THROW(ImportSvg(spec), InputError);
+}
+
+TEST_F(Import2DTest, MalformedDxfIsAnInputErrorAtItsLine) {
+  Import2DSpec spec;
+  spec.path = Write("bad.dxf",
+                    "0\nSECTION\n2\nENTITIES\n0\nLINE\n8\n0\n10\n1.5\n20\nabc\n11\n2\n21\n2\n"
+                    "0\nENDSEC\n0\nEOF\n");
+  try {
+    ImportDxf(spec);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 12);  // the value line of group 20
+  }
+  spec.path = Write("cut.dxf", "0\nSECTION\n2\nENTITIES\n0\nLINE\n8\n0\n10\n1\n");
+  EXPECT_THROW(ImportDxf(spec), InputError);
+}
+
+TEST_F(Import2DTest, FileSizeLimitIsCheckedBeforeReading) {
+  Import2DSpec spec;
+  spec.path = kData + "shapes.dxf";
+  spec.maxFileBytes = 100;
+  EXPECT_THROW(ImportDxf(spec), InputError);
+  spec.path = kData + "shapes.svg";
+  EXPECT_THROW(ImportSvg(spec), InputError);
+  spec.maxFileBytes = 1 << 20;
+  EXPECT_NO_THROW(ImportSvg(spec));
+}
+
+}  // namespace
+}  // namespace csgrt
