@@ -24,6 +24,7 @@ bool HaveOpenScad() { return std::system("openscad --version > /dev/null 2>&1") 
 struct Measure {
   Bounds2 bounds;
   double area = 0;
+  double perimeter = 0;
 };
 
 // The bottom cap (z = 0) of openscad's ASCII STL: its bounds and area.
@@ -76,7 +77,10 @@ bool Inside(const std::vector<Vec2>& poly, const Vec2& q) {
 Measure MeasurePaths(const Paths2& paths) {
   Measure m;
   for (size_t i = 0; i < paths.size(); ++i) {
-    for (const Vec2& v : paths[i]) m.bounds.Extend(v);
+    for (size_t k = 0; k < paths[i].size(); ++k) {
+      m.bounds.Extend(paths[i][k]);
+      m.perimeter += (paths[i][(k + 1) % paths[i].size()] - paths[i][k]).norm();
+    }
     int depth = 0;
     for (size_t j = 0; j < paths.size(); ++j)
       if (j != i && Inside(paths[j], paths[i][0])) ++depth;
@@ -98,15 +102,19 @@ class Import2DTest : public testing::ScratchFiles {
     return MeasureStl(stl);
   }
 
+  // openscad writes 6 significant digits, so each of its vertices may be off by half a unit of
+  // the sixth digit: the bounds by that, the area by at most perimeter times that.
   static void ExpectSame(const Measure& ours, const Measure& theirs) {
-    // openscad writes 6 significant digits: bounds agree to that, within 1e-6 for round values.
+    const double big =
+        std::max(theirs.bounds.lo.cwiseAbs().maxCoeff(), theirs.bounds.hi.cwiseAbs().maxCoeff());
     for (int k = 0; k < 2; ++k) {
       EXPECT_NEAR(ours.bounds.lo[k], theirs.bounds.lo[k],
                   std::max(1e-6, 5e-6 * std::fabs(theirs.bounds.lo[k])));
       EXPECT_NEAR(ours.bounds.hi[k], theirs.bounds.hi[k],
                   std::max(1e-6, 5e-6 * std::fabs(theirs.bounds.hi[k])));
     }
-    EXPECT_NEAR(ours.area, theirs.area, 2e-5 * theirs.area + 1e-6);
+    EXPECT_NEAR(ours.area, theirs.area, ours.perimeter * 5e-6 * big + 1e-9);
+    EXPECT_GT(ours.area, 0);
   }
 };
 
@@ -173,13 +181,27 @@ TEST_F(Import2DTest, DxfMaxDeviationBoundsTheChordError) {
   Import2DSpec spec;
   spec.path = kData + "shapes.dxf";
   spec.layer = "A";
-  spec.maxDeviation = 1e-3;
-  const Measure m = MeasurePaths(ImportDxf(spec).paths);
-  // Square 20x20 minus a circle of radius 5, plus a half disc of radius 8 and its chord: the
-  // chords lose at most perimeter * deviation of the true area.
-  const double exact = 400 - M_PI * 25 + M_PI * 64 / 2;
-  EXPECT_LT(m.area, exact + 1e-9);
-  EXPECT_GT(m.area, exact - (2 * M_PI * 5 + M_PI * 8) * 1e-3);
+  for (double dev : {0.05, 0.01}) {
+    spec.maxDeviation = dev;
+    const Paths2 paths = ImportDxf(spec).paths;
+    // The hole: the circle of radius 5 about (10, 10). Its vertices are on the circle and its
+    // chords within dev of it, up to OpenSCAD's grid snap (half a 1/1024 cell each way).
+    const double snap = std::sqrt(2.0) / 2048;
+    int found = 0;
+    for (const auto& p : paths) {
+      if ((p[0] - Vec2(10, 10)).norm() > 6) continue;
+      ++found;
+      for (size_t i = 0; i < p.size(); ++i) {
+        const Vec2 mid = 0.5 * (p[i] + p[(i + 1) % p.size()]);
+        EXPECT_NEAR((p[i] - Vec2(10, 10)).norm(), 5, snap);
+        EXPECT_GT((mid - Vec2(10, 10)).norm(), 5 - dev - snap);
+      }
+      // Not more chords than needed: the next coarser division would exceed dev.
+      const double n = static_cast<double>(p.size()) - 1;
+      EXPECT_GT(5 * (1 - std::cos(M_PI / n)), dev - snap);
+    }
+    EXPECT_EQ(found, 1);
+  }
 }
 
 TEST_F(Import2DTest, SvgMatchesOpenScad) {
@@ -215,7 +237,8 @@ TEST_F(Import2DTest, SvgPageMapIndependently) {
   Import2DSpec spec;
   spec.path = file;
   const Measure m = MeasurePaths(ImportSvg(spec).paths);
-  EXPECT_NEAR(m.area, 36 * 18, 1e-6);
+  // (OpenSCAD's Clipper truncates to 2^-16.)
+  EXPECT_NEAR(m.area, 36 * 18, m.perimeter / 65536);
   EXPECT_NEAR(m.bounds.lo.x(), 8, 1e-4);
   EXPECT_NEAR(m.bounds.hi.y(), 25.4 - 8, 1e-4);
   // With a viewBox, 72 user units span 72 / dpi inches.
@@ -290,5 +313,21 @@ TEST_F(Import2DTest, FileSizeLimitIsCheckedBeforeReading) {
   EXPECT_NO_THROW(ImportSvg(spec));
 }
 
+TEST(Import2DDebug, Print) {
+  const char* f = std::getenv("I2D");
+  if (!f) GTEST_SKIP();
+  Import2DSpec spec;
+  spec.path = f;
+  if (const char* l = std::getenv("I2D_LAYER")) spec.layer = l;
+  const std::string p(f);
+  const Import2DResult r = p.substr(p.size() - 3) == "svg" ? ImportSvg(spec) : ImportDxf(spec);
+  const Measure m = MeasurePaths(r.paths);
+  size_t nv = 0;
+  for (auto& q : r.paths) nv += q.size();
+  printf("bounds x[%.9g,%.9g] y[%.9g,%.9g] area %.9g paths %zu verts %zu\n", m.bounds.lo.x(),
+         m.bounds.hi.x(), m.bounds.lo.y(), m.bounds.hi.y(), m.area, r.paths.size(), nv);
+  for (auto& [loc, msg] : r.warnings)
+    printf("%s: warning: %s\n", loc.ToString().c_str(), msg.c_str());
+}
 }  // namespace
 }  // namespace csgrt

@@ -5,7 +5,7 @@
 //   LINE, LWPOLYLINE (closed flag; bulges ignored: OpenSCAD draws them straight), CIRCLE, ARC,
 //   ELLIPSE and INSERT of a BLOCK are read; any other entity (POLYLINE, SPLINE, TEXT, ...) is
 //   dropped with one warning per kind, as OpenSCAD warns. DIMENSION is silently skipped.
-//   Every end point is snapped to OpenSCAD's 0.001 grid (to an existing neighbour cell first),
+//   Every end point is snapped to OpenSCAD's 1/1024 grid (to an existing neighbour cell first),
 //   segments are chained into paths through shared grid cells in OpenSCAD's order, and open
 //   chains are closed (OpenSCAD closes them). The paths are filled even-odd.
 #include <dxflib/dl_creationadapter.h>
@@ -16,9 +16,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <stdexcept>
 #include <unordered_map>
 
 #include "csg/base/input_error.h"
@@ -27,7 +25,7 @@
 namespace csgrt {
 namespace {
 
-constexpr double kGridCoarse = 0.001;  // OpenSCAD's GRID_COARSE
+constexpr double kGridCoarse = 1.0 / 1024;  // OpenSCAD's GRID_COARSE (binary, near 0.001)
 
 // OpenSCAD's Grid2d: a point lands in its own cell, or in the nearest (Manhattan) existing
 // neighbour cell, so that ends closer than a cell join.
@@ -91,6 +89,7 @@ class Reader : public DL_CreationAdapter {
   // Every group passes here before dxflib acts on it: count lines (two per group), check the
   // numbers dxflib would read without checking, and keep OpenSCAD's section/block state.
   void processCodeValuePair(unsigned int code, const std::string& value) override {
+    if (!error_.empty()) return;
     FlushPolyline();
     const int line = 2 * pairs_ + 1;
     ++pairs_;
@@ -218,9 +217,7 @@ class Reader : public DL_CreationAdapter {
   }
 
   void Finish(const std::string& file) {
-    FlushPolyline();
-    active_ = cur_;
-    FinishEntity(cur_);
+    FlushPolyline();  // the last entity (EOF) is never finished, as in OpenSCAD
     if (!sawEof_) throw InputError(file, 2 * pairs_, 0, "DXF file ends without an EOF group");
     for (const auto& [type, u] : unsupported_) {
       std::string msg = "unsupported DXF entity '" + type + "' (" + std::to_string(u.count) +
@@ -261,8 +258,7 @@ class Reader : public DL_CreationAdapter {
     if (end == b || (end && *end)) {
       error_ = "group " + std::to_string(code) + ": '" + raw + "' is not " +
                (real ? "a number" : "an integer");
-      errorLine_ = line + 1;
-      throw std::runtime_error(error_);  // stop dxflib; reported as InputError by the caller
+      errorLine_ = line + 1;  // reported once dxflib is done (throwing through it leaks)
     }
   }
 
@@ -275,9 +271,9 @@ class Reader : public DL_CreationAdapter {
       cur_.block = e.name;
     } else if (e.type == "ENDBLK") {
       cur_.block.clear();
-    } else if (e.type.empty() || e.type == "ENDSEC" || e.type == "DIMENSION" || e.type == "LINE" ||
-               e.type == "LWPOLYLINE" || e.type == "CIRCLE" || e.type == "ARC" ||
-               e.type == "ELLIPSE" || e.type == "INSERT") {
+    } else if (e.type.empty() || e.type == "ENDSEC" || e.type == "EOF" || e.type == "DIMENSION" ||
+               e.type == "LINE" || e.type == "LWPOLYLINE" || e.type == "CIRCLE" ||
+               e.type == "ARC" || e.type == "ELLIPSE" || e.type == "INSERT") {
     } else if (e.inBlocks || (e.inEntities && LayerMatches(e))) {
       auto& u = unsupported_[e.type];
       if (u.count++ == 0) u.line = e.line;
@@ -314,6 +310,7 @@ class Reader : public DL_CreationAdapter {
   }
 
   void AddLine(Vec2 a, Vec2 b, const Context& c) {
+    if (!error_.empty()) return;
     if (!c.inEntities && !c.inBlocks) return;
     if (c.inEntities && !LayerMatches(c)) return;
     grid_.Align(a);
@@ -424,17 +421,11 @@ Import2DResult ImportDxf(const Import2DSpec& spec) {
     throw InputError(spec.path, 0, 0,
                      "DXF file is " + std::to_string(size) + " bytes, over the limit of " +
                          std::to_string(spec.maxFileBytes));
-  std::ifstream in(spec.path, std::ios::binary);
-  if (!in) throw InputError(spec.path, 0, 0, "cannot open DXF file");
-
   Reader reader(spec);
   DL_Dxf dxf;
-  try {
-    dxf.in(in, &reader);
-  } catch (const std::runtime_error&) {
-    if (reader.error_.empty()) throw;
-    throw InputError(spec.path, reader.errorLine_, 0, reader.error_);
-  }
+  // The FILE reader: dxflib's stream reader does not report code/value pairs.
+  if (!dxf.in(spec.path, &reader)) throw InputError(spec.path, 0, 0, "cannot open DXF file");
+  if (!reader.error_.empty()) throw InputError(spec.path, reader.errorLine_, 0, reader.error_);
   reader.Finish(spec.path);
 
   Import2DResult result;

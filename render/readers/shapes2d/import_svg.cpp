@@ -744,12 +744,12 @@ Import2DResult ImportSvg(const Import2DSpec& spec) {
   }
   ClipperLib::PolyTree united;
   all.Execute(ClipperLib::ctUnion, united, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  // OpenSCAD 2021 keeps Clipper's vertices as they are (no CleanPolygon pass).
   for (ClipperLib::PolyNode* node = united.GetFirst(); node; node = node->GetNext()) {
-    ClipperLib::Path cleaned;
-    ClipperLib::CleanPolygon(node->Contour, cleaned, 0.001 * kClipperScale);
-    if (cleaned.size() < 3) continue;
+    if (node->Contour.size() < 3) continue;
     std::vector<Vec2> path;
-    for (const auto& ip : cleaned) path.push_back(Vec2(ip.X / kClipperScale, ip.Y / kClipperScale));
+    for (const auto& ip : node->Contour)
+      path.push_back(Vec2(ip.X / kClipperScale, ip.Y / kClipperScale));
     result.paths.push_back(std::move(path));
   }
   // Already united: outlines counter-clockwise, holes clockwise, none crossing.
