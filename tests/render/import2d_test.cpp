@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -51,41 +52,54 @@ Measure MeasureStl(const std::string& path) {
   return m;
 }
 
-double SignedArea(const std::vector<Vec2>& p) {
-  double a = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    const Vec2& u = p[i];
-    const Vec2& v = p[(i + 1) % p.size()];
-    a += u.x() * v.y() - v.x() * u.y();
+// The area the paths fill under the even-odd rule, exactly: between consecutive event heights
+// (vertices and edge crossings) the inside length along a horizontal line is linear in y, so its
+// value at the slab's middle times the slab's height is the slab's area. (A united set, as the
+// SVG reader returns, fills the same under even-odd as under nonzero.)
+double EvenOddArea(const Paths2& paths) {
+  struct Edge {
+    Vec2 a, b;
+  };
+  std::vector<Edge> edges;
+  for (const auto& p : paths)
+    for (size_t i = 0; i < p.size(); ++i) edges.push_back({p[i], p[(i + 1) % p.size()]});
+  std::vector<double> ys;
+  for (const Edge& e : edges) ys.push_back(e.a.y());
+  for (size_t i = 0; i < edges.size(); ++i)
+    for (size_t j = i + 1; j < edges.size(); ++j) {
+      const Vec2 r = edges[i].b - edges[i].a, q = edges[j].b - edges[j].a;
+      const double den = r.x() * q.y() - r.y() * q.x();
+      if (den == 0) continue;
+      const Vec2 w = edges[j].a - edges[i].a;
+      const double t = (w.x() * q.y() - w.y() * q.x()) / den;
+      const double u = (w.x() * r.y() - w.y() * r.x()) / den;
+      if (t > 0 && t < 1 && u > 0 && u < 1) ys.push_back(edges[i].a.y() + t * r.y());
+    }
+  std::sort(ys.begin(), ys.end());
+  double area = 0;
+  std::vector<double> xs;
+  for (size_t k = 0; k + 1 < ys.size(); ++k) {
+    const double h = ys[k + 1] - ys[k];
+    if (h <= 0) continue;
+    const double y = 0.5 * (ys[k] + ys[k + 1]);
+    xs.clear();
+    for (const Edge& e : edges)
+      if ((e.a.y() > y) != (e.b.y() > y))
+        xs.push_back(e.a.x() + (y - e.a.y()) * (e.b.x() - e.a.x()) / (e.b.y() - e.a.y()));
+    std::sort(xs.begin(), xs.end());
+    for (size_t i = 0; i + 1 < xs.size(); i += 2) area += h * (xs[i + 1] - xs[i]);
   }
-  return a / 2;
+  return area;
 }
 
-bool Inside(const std::vector<Vec2>& poly, const Vec2& q) {
-  bool in = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2 &a = poly[i], &b = poly[j];
-    if ((a.y() > q.y()) != (b.y() > q.y()) &&
-        q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
-      in = !in;
-  }
-  return in;
-}
-
-// The area the paths fill, for paths that nest without crossing: even-odd by nesting depth
-// (for a set united as nonzero, holes are already clockwise and depth gives the same answer).
 Measure MeasurePaths(const Paths2& paths) {
   Measure m;
-  for (size_t i = 0; i < paths.size(); ++i) {
-    for (size_t k = 0; k < paths[i].size(); ++k) {
-      m.bounds.Extend(paths[i][k]);
-      m.perimeter += (paths[i][(k + 1) % paths[i].size()] - paths[i][k]).norm();
+  for (const auto& p : paths)
+    for (size_t k = 0; k < p.size(); ++k) {
+      m.bounds.Extend(p[k]);
+      m.perimeter += (p[(k + 1) % p.size()] - p[k]).norm();
     }
-    int depth = 0;
-    for (size_t j = 0; j < paths.size(); ++j)
-      if (j != i && Inside(paths[j], paths[i][0])) ++depth;
-    m.area += (depth % 2 ? -1 : 1) * std::fabs(SignedArea(paths[i]));
-  }
+  m.area = EvenOddArea(paths);
   return m;
 }
 
@@ -174,6 +188,12 @@ TEST_F(Import2DTest, DxfExampleFromOpenScad) {
     spec.path = file;
     spec.layer = layer;
     ExpectSame(MeasurePaths(ImportDxf(spec).paths), OpenScad(Q(file) + ", layer = " + Q(layer)));
+  }
+  // All layers of the others at once: overlapping outlines, open ones, arcs.
+  for (const char* other : {"example007.dxf", "example009.dxf", "example013.dxf"}) {
+    Import2DSpec spec;
+    spec.path = std::string("/usr/share/openscad/examples/Old/") + other;
+    ExpectSame(MeasurePaths(ImportDxf(spec).paths), OpenScad(Q(spec.path)));
   }
 }
 
