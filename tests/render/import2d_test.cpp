@@ -247,6 +247,47 @@ TEST_F(Import2DTest, SvgDpiAndUnitsMatchOpenScad) {
   ExpectSame(MeasurePaths(ImportSvg(spec).paths), OpenScad(Q(spec.path) + ", dpi = 25.4"));
 }
 
+TEST_F(Import2DTest, SvgPagesMatchOpenScad) {
+  if (!HaveOpenScad()) GTEST_SKIP() << "openscad is not on the PATH";
+  // The same drawing (an even-odd hole, nested transforms, an open subpath stroked, two
+  // overlapping circles united) on pages with in/pt/cm/px/unit-less sizes, a viewBox offset and
+  // preserveAspectRatio slice, none and the default meet.
+  for (const char* page : {"page_slice.svg", "page_none.svg", "page_meet.svg"}) {
+    Import2DSpec spec;
+    spec.path = kData + page;
+    const Import2DResult r = ImportSvg(spec);
+    ExpectSame(MeasurePaths(r.paths), OpenScad(Q(spec.path)));
+    spec.dpi = 50;
+    spec.center = true;
+    ExpectSame(MeasurePaths(ImportSvg(spec).paths),
+               OpenScad(Q(spec.path) + ", dpi = 50, center = true"));
+    // The <text> is reported at its line.
+    ASSERT_EQ(r.warnings.size(), 1u);
+    EXPECT_EQ(r.warnings[0].first.line, 5);
+    EXPECT_NE(r.warnings[0].second.find("text"), std::string::npos);
+  }
+}
+
+TEST_F(Import2DTest, SvgMaxDeviationBoundsTheChordError) {
+  const std::string file = Write("c.svg",
+                                 "<svg xmlns=\"http://www.w3.org/2000/svg\"><circle cx=\"0\" "
+                                 "cy=\"0\" r=\"20\"/></svg>");
+  Import2DSpec spec;
+  spec.path = file;
+  for (double dev : {0.1, 0.003}) {
+    spec.maxDeviation = dev;
+    const Paths2 paths = ImportSvg(spec).paths;
+    ASSERT_EQ(paths.size(), 1u);
+    const auto& p = paths[0];
+    const double q = 2.0 / 65536;  // OpenSCAD's Clipper grid
+    for (size_t i = 0; i < p.size(); ++i) {
+      EXPECT_NEAR(p[i].norm(), 20, q);
+      EXPECT_GT((0.5 * (p[i] + p[(i + 1) % p.size()])).norm(), 20 - dev - q);
+    }
+    EXPECT_GT(20 * (1 - std::cos(M_PI / (static_cast<double>(p.size()) - 1))), dev - q);
+  }
+}
+
 TEST_F(Import2DTest, SvgPageMapIndependently) {
   // 36 x 18 user units at (8, 8) on a 72-unit page with no viewBox: scale 1 (OpenSCAD maps
   // user units to mm only through a viewBox), y flipped about the page height 25.4 mm.
@@ -339,6 +380,8 @@ TEST(Import2DDebug, Print) {
   Import2DSpec spec;
   spec.path = f;
   if (const char* l = std::getenv("I2D_LAYER")) spec.layer = l;
+  if (const char* d = std::getenv("I2D_DPI")) spec.dpi = std::atof(d);
+  spec.center = std::getenv("I2D_CENTER") != nullptr;
   const std::string p(f);
   const Import2DResult r = p.substr(p.size() - 3) == "svg" ? ImportSvg(spec) : ImportDxf(spec);
   const Measure m = MeasurePaths(r.paths);
