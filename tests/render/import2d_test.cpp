@@ -167,6 +167,32 @@ TEST_F(Import2DTest, DxfLayerOriginScaleMatchOpenScad) {
   }
 }
 
+TEST_F(Import2DTest, DxfBulgesAndPolylinesAsOpenScad) {
+  if (!HaveOpenScad()) GTEST_SKIP() << "openscad is not on the PATH";
+  // A bulged LWPOLYLINE (OpenSCAD 2021 draws it straight) and an old-style POLYLINE with its
+  // VERTEX and SEQEND entities (unsupported by OpenSCAD 2021: dropped with warnings).
+  const std::string file =
+      Write("b.dxf",
+            "0\nSECTION\n2\nENTITIES\n"
+            "0\nLWPOLYLINE\n8\n0\n90\n3\n70\n1\n10\n0\n20\n0\n42\n0.5\n10\n10\n20\n0\n"
+            "10\n5\n20\n8\n"
+            "0\nPOLYLINE\n8\n0\n66\n1\n70\n1\n10\n0\n20\n0\n"
+            "0\nVERTEX\n8\n0\n10\n20\n20\n0\n0\nVERTEX\n8\n0\n10\n30\n20\n0\n"
+            "0\nVERTEX\n8\n0\n10\n25\n20\n9\n0\nSEQEND\n8\n0\n"
+            "0\nENDSEC\n0\nEOF\n");
+  Import2DSpec spec;
+  spec.path = file;
+  const Import2DResult r = ImportDxf(spec);
+  ExpectSame(MeasurePaths(r.paths), OpenScad(Q(file)));
+  EXPECT_NEAR(MeasurePaths(r.paths).area, 40, 1e-9);
+  std::string all;
+  for (const auto& [loc, msg] : r.warnings) all += loc.ToString() + ": " + msg + "\n";
+  EXPECT_NE(all.find(":5: LWPOLYLINE bulge ignored"), std::string::npos) << all;
+  EXPECT_NE(all.find(":27: unsupported DXF entity 'POLYLINE'"), std::string::npos) << all;
+  EXPECT_NE(all.find("'VERTEX' (3 times)"), std::string::npos) << all;
+  EXPECT_NE(all.find("'SEQEND'"), std::string::npos) << all;
+}
+
 TEST_F(Import2DTest, DxfResolutionMatchesOpenScad) {
   if (!HaveOpenScad()) GTEST_SKIP() << "openscad is not on the PATH";
   Import2DSpec spec;
