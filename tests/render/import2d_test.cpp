@@ -294,6 +294,21 @@ TEST_F(Import2DTest, SvgPagesMatchOpenScad) {
   }
 }
 
+TEST_F(Import2DTest, SvgContainersAsOpenScad) {
+  if (!HaveOpenScad()) GTEST_SKIP() << "openscad is not on the PATH";
+  // defs are not drawn, use is not followed, <a>'s transform is ignored, switch and symbol
+  // contents are drawn in place: all as openscad 2021 does.
+  Import2DSpec spec;
+  spec.path = kData + "containers.svg";
+  const Import2DResult r = ImportSvg(spec);
+  const Measure m = MeasurePaths(r.paths);
+  ExpectSame(m, OpenScad(Q(spec.path)));
+  EXPECT_NEAR(m.area, 75, 1e-9);
+  ASSERT_EQ(r.warnings.size(), 2u);
+  EXPECT_EQ(r.warnings[0].first.line, 3);  // use
+  EXPECT_EQ(r.warnings[1].first.line, 6);  // symbol
+}
+
 TEST_F(Import2DTest, SvgMaxDeviationBoundsTheChordError) {
   const std::string file = Write("c.svg",
                                  "<svg xmlns=\"http://www.w3.org/2000/svg\"><circle cx=\"0\" "
@@ -400,23 +415,5 @@ TEST_F(Import2DTest, FileSizeLimitIsCheckedBeforeReading) {
   EXPECT_NO_THROW(ImportSvg(spec));
 }
 
-TEST(Import2DDebug, Print) {
-  const char* f = std::getenv("I2D");
-  if (!f) GTEST_SKIP();
-  Import2DSpec spec;
-  spec.path = f;
-  if (const char* l = std::getenv("I2D_LAYER")) spec.layer = l;
-  if (const char* d = std::getenv("I2D_DPI")) spec.dpi = std::atof(d);
-  spec.center = std::getenv("I2D_CENTER") != nullptr;
-  const std::string p(f);
-  const Import2DResult r = p.substr(p.size() - 3) == "svg" ? ImportSvg(spec) : ImportDxf(spec);
-  const Measure m = MeasurePaths(r.paths);
-  size_t nv = 0;
-  for (auto& q : r.paths) nv += q.size();
-  printf("bounds x[%.9g,%.9g] y[%.9g,%.9g] area %.9g paths %zu verts %zu\n", m.bounds.lo.x(),
-         m.bounds.hi.x(), m.bounds.lo.y(), m.bounds.hi.y(), m.area, r.paths.size(), nv);
-  for (auto& [loc, msg] : r.warnings)
-    printf("%s: warning: %s\n", loc.ToString().c_str(), msg.c_str());
-}
 }  // namespace
 }  // namespace csgrt

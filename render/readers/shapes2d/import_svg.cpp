@@ -324,7 +324,7 @@ class SvgReader {
   }
 
   // Element walk: g and nested svg carry transforms; other unknown elements are looked into
-  // (their transforms ignored, as OpenSCAD ignores them); defs are not drawn.
+  // (their transforms ignored, as OpenSCAD ignores them); only defs are not drawn.
   void Walk(xmlNode* parent, const Mat3& m) {
     for (xmlNode* n = parent->children; n; n = n->next) {
       if (n->type != XML_ELEMENT_NODE) continue;
@@ -336,9 +336,14 @@ class SvgReader {
       } else if (name == "path" || name == "rect" || name == "circle" || name == "ellipse" ||
                  name == "line" || name == "polyline" || name == "polygon") {
         ReadShape(n, name, m * Transform(n));
-      } else if (name == "defs" || name == "symbol" || name == "clipPath" || name == "mask" ||
-                 name == "marker" || name == "pattern") {
+      } else if (name == "defs") {
         // not drawn
+      } else if (name == "symbol" || name == "clipPath" || name == "mask" || name == "marker" ||
+                 name == "pattern") {
+        // OpenSCAD 2021 knows only defs as not drawn: the contents of these are drawn in place.
+        WarnOnce(n, name,
+                 "SVG <" + name + "> contents drawn in place, as OpenSCAD 2021 draws them");
+        Walk(n, m);
       } else if (name == "text" || name == "tspan" || name == "use" || name == "image") {
         WarnOnce(n, name, "SVG <" + name + "> is not imported (OpenSCAD 2021 draws none)");
       } else {
