@@ -18,16 +18,22 @@ struct Import2DSpec {
   double scale = 1;            // DXF: applied after origin
   double dpi = 72;             // SVG: user units per inch, as OpenSCAD's import(dpi = ...)
   bool center = false;         // SVG: centre the drawing's bounds on the origin
-  OpenScadResolution res;      // arcs, circles and curves divided as OpenSCAD divides them
-  double maxDeviation = 0;     // > 0: divide curves to this deviation instead (model units)
-  size_t maxFileBytes = 0;     // 0: no limit
+  // DXF arcs, circles and ellipses are divided as OpenSCAD divides them from res; SVG curves
+  // are not (OpenSCAD 2021 divides them into fixed counts, whatever $fn/$fa/$fs say).
+  OpenScadResolution res;
+  double maxDeviation = 0;  // > 0: divide curves to this deviation instead (model units)
+  size_t maxFileBytes = 0;  // 0: no limit
 };
 
 struct Import2DResult {
   Paths2 paths;
-  FillRule fill = FillRule::kEvenOdd;  // how OpenSCAD fills the paths
-  // Said once each, at a location in the imported file (what OpenSCAD warns about: open
-  // outlines it drops, entities it does not read).
+  // How OpenSCAD fills the paths: DXF kEvenOdd (the chains as OpenSCAD joins them, not yet
+  // cleaned); SVG kNonZero (already united at OpenSCAD's Clipper scale: outlines
+  // counter-clockwise, holes clockwise).
+  FillRule fill = FillRule::kEvenOdd;
+  // Said once each, at a location in the imported file (what OpenSCAD warns about, and what it
+  // does silently that a user should know: open DXF outlines it closes, entities and elements
+  // it does not read).
   std::vector<std::pair<SourceLoc, std::string>> warnings;
 };
 

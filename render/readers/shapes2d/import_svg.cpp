@@ -4,17 +4,22 @@
 //   Shapes: path (every command, absolute and relative), rect (rx/ry corners as arcs), circle,
 //   ellipse, line, polyline, polygon, inside g (and nested svg, read as a group). Transforms
 //   (matrix, translate, scale, rotate, skewX, skewY) of the shape and its g ancestors apply; the
-//   root's own transform does not (OpenSCAD skips it). Curves are divided as OpenSCAD 2021
-//   divides them, ignoring $fn/$fa/$fs: circles and ellipses into 40 chords, each Bezier into 20,
-//   an arc of angle d into floor(|d| 10 / pi) + 4 (or to maxDeviation when it is > 0).
+//   root's own transform does not, nor that of other elements (a, switch: OpenSCAD skips them).
+//   defs are not drawn; symbol, clipPath, mask, marker and pattern contents are drawn in place
+//   and use, text and image are not drawn (each with a warning), all as OpenSCAD 2021 does.
+//   Curves are divided as OpenSCAD 2021 divides them, ignoring $fn/$fa/$fs: circles and
+//   ellipses into 40 chords, each Bezier into 20, an arc of angle d into floor(|d| 10 / pi) + 4
+//   (or to maxDeviation when it is > 0).
 //   Every shape is filled whatever its fill/stroke style says; an open path, a line and a
 //   polyline become their stroke outline instead (stroke-width, default 1, and stroke-linecap,
 //   default square, mitred joins), as OpenSCAD makes them. Each shape fills even-odd (its
-//   fill-rule is not read: OpenSCAD does not), and the shapes are united.
-//   Units: user units are mm unless the root's width/height give a size: then a unit-less size
-//   is dpi per inch (px 96, pt 72, pc 6, in, cm, mm as named) and the viewBox maps onto it with
-//   preserveAspectRatio (default xMidYMid meet). y is flipped about the page height, or, with
-//   center, about the drawing's centre, which is moved to the origin.
+//   fill-rule is not read: OpenSCAD does not), and the shapes are united (Clipper at 2^16).
+//   Page: user units are mm unless the root has a viewBox; then the viewBox maps onto the
+//   root's width/height (unit-less: dpi per inch; px at 96 dpi, pt, pc, in, cm, mm; absent: the
+//   viewBox size at dpi) with preserveAspectRatio (default xMidYMid meet). y is flipped about
+//   the page height in mm (0 without one), or, with center, about the drawing's centre, which
+//   moves to the origin. As in OpenSCAD 2021, the viewBox's y offset is applied with the wrong
+//   sign (the drawing lands twice the scaled offset lower) and center ignores the viewBox offset.
 #include <libxml/parser.h>
 #include <libxml/tree.h>
 #include <polyclipping/clipper.hpp>
