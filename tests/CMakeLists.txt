@@ -28,6 +28,10 @@ endif()
 if(TARGET csgrt_render)
   csgrt_test_dir(render csgrt_cli)
   add_dependencies(csgrt_render_tests csgrt)  # the command tests run ./csgrt
+  # The text tests read glyph outlines with FreeType and unite them with Clipper themselves.
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CSGRT_TEST_TEXT REQUIRED IMPORTED_TARGET freetype2 polyclipping)
+  target_link_libraries(csgrt_render_tests PRIVATE PkgConfig::CSGRT_TEST_TEXT)
   csgrt_test_dir(golden csgrt_render)
   target_link_libraries(csgrt_golden_tests PRIVATE OpenImageIO::OpenImageIO)
 endif()
