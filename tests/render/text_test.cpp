@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <random>
 #include <set>
 #include <sstream>
 #include <string>
@@ -241,6 +242,11 @@ TEST(Text, MatchesOpenscadVertexForVertex) {
     cases.push_back({"text(\"Bold gray\", font = \"Liberation Sans:style=Bold\");", s});
     s.font = "Liberation Serif:style=Italic";
     cases.push_back({"text(\"Bold gray\", font = \"Liberation Serif:style=Italic\");", s});
+    s.font = "Liberation Sans";
+    s.script = "latin";  // as OpenSCAD's documentation writes it
+    s.size = 0.5;
+    cases.push_back({"text(\"Bold gray\", 0.5, \"Liberation Sans\", script = \"latin\");", s});
+    s.size = 10;
     s.font = "DejaVu Sans Mono";
     s.language = "de";
     s.script = "Latn";
@@ -448,6 +454,52 @@ TEST(Text, MaxDeviationBoundsTheDistanceToTheTrueCurves) {
   EXPECT_GT(worst, 1e-2);
 }
 
+// The division of single curves, cubics included (the installed fonts are all TrueType, whose
+// curves are conics): random control polygons, the true curve sampled densely.
+TEST(Text, DivideTextCurveKeepsConicsAndCubicsWithinTheBound) {
+  std::mt19937 rng(20210131);
+  std::uniform_real_distribution<double> coord(-5, 5);
+  for (int degree : {2, 3}) {
+    for (double tol : {1e-1, 1e-3, 1e-5}) {
+      double worstRatio = 0;
+      for (int trial = 0; trial < 50; ++trial) {
+        std::vector<Vec2> p;
+        for (int i = 0; i <= degree; ++i) p.emplace_back(coord(rng), coord(rng));
+        std::vector<Vec2> poly{p[0]};
+        for (const Vec2& v : DivideTextCurve(p, 4, tol)) poly.push_back(v);
+        EXPECT_EQ(poly.back(), p.back());
+        Paths2 open{poly};
+        double worst = 0;
+        for (int i = 0; i <= 2000; ++i) {
+          const double t = i / 2000.0, m = 1 - t;
+          const Vec2 b = degree == 2 ? Vec2(m * m * p[0] + 2 * m * t * p[1] + t * t * p[2])
+                                     : Vec2(m * m * m * p[0] + 3 * m * m * t * p[1] +
+                                            3 * m * t * t * p[2] + t * t * t * p[3]);
+          // The polyline is open: its closing segment (last to first) is not part of it.
+          double d = HUGE_VAL;
+          for (size_t k = 0; k + 1 < poly.size(); ++k) {
+            const Vec2 ab = poly[k + 1] - poly[k];
+            const double u = std::clamp((b - poly[k]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+            d = std::min(d, (poly[k] + u * ab - b).norm());
+          }
+          worst = std::max(worst, d);
+        }
+        EXPECT_LE(worst, tol * (1 + 1e-9)) << degree << " " << tol << " " << trial;
+        worstRatio = std::max(worstRatio, worst / tol);
+      }
+      // The bound is not wasteful: some curve comes within a factor 4 of it.
+      EXPECT_GE(worstRatio, 0.25) << degree << " " << tol;
+    }
+  }
+  // OpenSCAD's division: `steps` equal parameter steps whatever the curve.
+  const std::vector<Vec2> c{Vec2(0, 0), Vec2(1, 2), Vec2(3, 2), Vec2(4, 0)};
+  const std::vector<Vec2> q = DivideTextCurve(c, 4, 0);
+  ASSERT_EQ(q.size(), 4u);
+  EXPECT_NEAR((q[1] - Vec2(2, 1.5)).norm(), 0, 1e-15);  // the cubic's midpoint
+  EXPECT_NEAR((q[3] - c[3]).norm(), 0, 1e-15);
+  EXPECT_THROW(DivideTextCurve({Vec2(0, 0), Vec2(1, 1)}, 4, 0), std::invalid_argument);
+}
+
 TEST(Text, ThreadsShapeConcurrentlyWithTheSameResult) {
   TextSpec s = Spec("Concurrent text 123");
   s.font = "Liberation Serif";
@@ -475,8 +527,16 @@ TEST(Text, ShapingAHundredCharactersTakes) {
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
       runs;
+  // The part every call pays whatever its text: font lookup, FreeType's face, HarfBuzz's font.
+  TextSpec one;
+  one.text = "c";
+  const auto t1 = std::chrono::steady_clock::now();
+  for (int i = 0; i < runs; ++i) ShapeText(one);
+  const double msOne =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count() /
+      runs;
   std::cout << "shaping 100 characters (font lookup, shaping, outlines): " << ms << " ms, "
-            << contours / runs << " contours\n";
+            << contours / runs << " contours; one character: " << msOne << " ms\n";
   RecordProperty("ms_per_100_characters", std::to_string(ms));
   EXPECT_LT(ms, 1000);
 }

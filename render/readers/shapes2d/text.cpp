@@ -269,26 +269,12 @@ class OutlineBuilder {
   }
   static int ConicTo(const FT_Vector* c1, const FT_Vector* to, void* user) {
     auto* self = static_cast<OutlineBuilder*>(user);
-    const Vec2 p0 = self->pen_, p1 = Scaled(c1), p2 = Scaled(to);
-    const unsigned long n = self->Steps(2, (p0 - 2 * p1 + p2).norm());
-    for (unsigned long i = 1; i <= n; ++i) {
-      const double a = i * (1.0 / static_cast<double>(n));
-      self->Add(p0 * std::pow(1 - a, 2) + p1 * 2 * std::pow(1 - a, 1) * a + p2 * std::pow(a, 2));
-    }
-    self->pen_ = p2;
+    self->Curve({self->pen_, Scaled(c1), Scaled(to)});
     return 0;
   }
   static int CubicTo(const FT_Vector* c1, const FT_Vector* c2, const FT_Vector* to, void* user) {
     auto* self = static_cast<OutlineBuilder*>(user);
-    const Vec2 p0 = self->pen_, p1 = Scaled(c1), p2 = Scaled(c2), p3 = Scaled(to);
-    const unsigned long n =
-        self->Steps(6, std::max((p0 - 2 * p1 + p2).norm(), (p1 - 2 * p2 + p3).norm()));
-    for (unsigned long i = 1; i <= n; ++i) {
-      const double a = i * (1.0 / static_cast<double>(n));
-      self->Add(p0 * std::pow(1 - a, 3) + p1 * 3 * std::pow(1 - a, 2) * a +
-                p2 * 3 * std::pow(1 - a, 1) * std::pow(a, 2) + p3 * std::pow(a, 3));
-    }
-    self->pen_ = p3;
+    self->Curve({self->pen_, Scaled(c1), Scaled(c2), Scaled(to)});
     return 0;
   }
 
@@ -297,26 +283,11 @@ class OutlineBuilder {
     return Vec2(v->x / kOutlineScale, v->y / kOutlineScale);
   }
 
-  // The number of equal parameter steps for a Bezier of degree d (d (d - 1) = `dd`) whose
-  // largest second difference of control points is `delta2` (in outline units, before the
-  // multiplication by size).
-  //
-  // With maxDeviation: let e(t) = B(t) - L(t), L the chord from B(0) to B(1) at the same
-  // parameter. e(0) = e(1) = 0 and e'' = B'' = d (d - 1) sum_i b_i(t) (P_i - 2 P_i+1 + P_i+2)
-  // (a convex combination of Bernstein weights b_i), so |e''| <= K = dd * delta2. With the
-  // Green's function of [0, 1], e(t) = -integral G(t, s) e''(s) ds where G >= 0 and
-  // integral G(t, s) ds = t (1 - t) / 2 <= 1/8, hence |e(t)| <= K / 8 (Wang's bound). On one of n
-  // equal steps the re-parametrised curve has second differences n^2 times smaller, so every
-  // point of the curve lies within dd * delta2 / (8 n^2) of the polyline (its point at the same
-  // parameter lies on the chord), and every point of the polyline within as much of the curve.
-  // Scaled by `size` (a translation changes no difference), n = ceil(sqrt(dd * size * delta2 /
-  // (8 maxDeviation))) keeps the deviation at most maxDeviation; the rounding of the evaluated
-  // points (a few ulps of the coordinates) is far below any useful maxDeviation.
-  unsigned long Steps(double dd, double delta2) const {
-    if (maxDeviation_ <= 0) return segments_;
-    const double n = std::ceil(std::sqrt(dd * size_ * delta2 / (8 * maxDeviation_)));
-    // A bound on the count, far above any real need, keeps the conversion defined.
-    return static_cast<unsigned long>(std::clamp(n, 1.0, 1e6));
+  // The curve's points in outline units; the deviation bound applies after the multiplication
+  // by size (a translation changes none of the differences it depends on).
+  void Curve(const std::vector<Vec2>& controls) {
+    for (const Vec2& v : DivideTextCurve(controls, segments_, maxDeviation_ / size_)) Add(v);
+    pen_ = controls.back();
   }
 
   void Add(const Vec2& v) { current_.push_back(size_ * (v + offset_ + advance_)); }
@@ -343,6 +314,52 @@ struct LoadedGlyph {
 };
 
 }  // namespace
+
+// With maxDeviation: let e(t) = B(t) - L(t), L the chord from B(0) to B(1) at the same parameter.
+// e(0) = e(1) = 0 and e'' = B'' = d (d - 1) sum_i b_i(t) (P_i - 2 P_i+1 + P_i+2) for a curve of
+// degree d (a convex combination: the b_i are Bernstein weights of degree d - 2), so
+// |e''| <= K = d (d - 1) M with M the largest second difference |P_i - 2 P_i+1 + P_i+2|. By
+// Green's function of [0, 1], e(t) = -integral G(t, s) e''(s) ds with G >= 0 and
+// integral G(t, s) ds = t (1 - t) / 2 <= 1/8, hence |e(t)| <= K / 8 (Wang's bound). On one of n
+// equal steps the re-parametrised piece has second differences n^2 times smaller, so every point
+// of the curve lies within d (d - 1) M / (8 n^2) of the polyline (the polyline's point at the same
+// parameter lies on the step's chord) and every point of the polyline within as much of the
+// curve: n = ceil(sqrt(d (d - 1) M / (8 maxDeviation))) keeps the deviation at most
+// maxDeviation. The rounding of the evaluated points (a few ulps of the coordinates) is far below
+// any useful maxDeviation.
+std::vector<Vec2> DivideTextCurve(const std::vector<Vec2>& p, unsigned long steps,
+                                  double maxDeviation) {
+  if (p.size() != 3 && p.size() != 4) {
+    throw std::invalid_argument("DivideTextCurve: a conic (3 control points) or a cubic (4)");
+  }
+  const int degree = static_cast<int>(p.size()) - 1;
+  unsigned long n = std::max(steps, 1ul);
+  if (maxDeviation > 0) {
+    double m = 0;
+    for (size_t i = 0; i + 2 < p.size(); ++i)
+      m = std::max(m, (p[i] - 2 * p[i + 1] + p[i + 2]).norm());
+    const double want = std::ceil(std::sqrt(degree * (degree - 1) * m / (8 * maxDeviation)));
+    // A bound on the count, far above any real need, keeps the conversion defined.
+    n = static_cast<unsigned long>(std::clamp(want, 1.0, 1e6));
+  }
+  std::vector<Vec2> out;
+  out.reserve(n);
+  // OpenSCAD's DrawingCallback's formulas, evaluated as it evaluates them.
+  for (unsigned long i = 1; i <= n; ++i) {
+    const double a = i * (1.0 / static_cast<double>(n));
+    if (degree == 2) {
+      out.push_back(p[0] * std::pow(1 - a, 2) + p[1] * 2 * std::pow(1 - a, 1) * a +
+                    p[2] * std::pow(a, 2));
+    } else {
+      out.push_back(p[0] * std::pow(1 - a, 3) + p[1] * 3 * std::pow(1 - a, 2) * a +
+                    p[2] * 3 * std::pow(1 - a, 1) * std::pow(a, 2) + p[3] * std::pow(a, 3));
+    }
+  }
+  // The adaptive division is not OpenSCAD's: it ends exactly where the curve ends (n (1 / n) is
+  // not always 1).
+  if (maxDeviation > 0) out.back() = p.back();
+  return out;
+}
 
 TextOutlines ShapeText(const TextSpec& spec) {
   if (!std::isfinite(spec.size) || spec.size <= 0) {

@@ -54,4 +54,12 @@ struct TextOutlines {
 // process, FreeType and HarfBuzz objects are made and released per call.
 TextOutlines ShapeText(const TextSpec& spec);
 
+// How ShapeText divides one of the glyphs' curves: a conic (3 control points p) or a cubic (4),
+// divided into `steps` equal parameter steps (OpenSCAD's division) or, with maxDeviation > 0,
+// into as many as keep every point of the curve within maxDeviation of the polyline (the proof
+// is in text.cpp). Returns the points after p[0] at parameters i / n, i = 1..n, computed as
+// OpenSCAD computes them (the last one is p.back() up to rounding; exactly, with maxDeviation).
+std::vector<Vec2> DivideTextCurve(const std::vector<Vec2>& p, unsigned long steps,
+                                  double maxDeviation);
+
 }  // namespace csgrt
