@@ -263,6 +263,34 @@ TEST(Text, MatchesOpenscadVertexForVertex) {
   for (const Case& c : cases) ExpectSameAsOpenscad(c.spec, c.scad);
 }
 
+// openscad's .csg dump carries the direction and script it detected ("ltr"/"Latn", "rtl"/"Hebr";
+// no script for digits): given explicitly they shape as the detection does.
+TEST(Text, DetectedDirectionAndScriptEqualTheOnesOpenscadDumps) {
+  struct Dumped {
+    std::string text, font, direction, script;
+  };
+  for (const Dumped& d :
+       {Dumped{"Hg", "", "ltr", "Latn"}, Dumped{"\xd7\xa9\xd7\x9c", "DejaVu Sans", "rtl", "Hebr"},
+        Dumped{"12", "", "ltr", ""}}) {
+    TextSpec detected = Spec(d.text);
+    detected.font = d.font;
+    TextSpec given = detected;
+    given.direction = d.direction;
+    given.script = d.script;
+    const TextOutlines a = ShapeText(detected), b = ShapeText(given);
+    EXPECT_FALSE(a.contours.empty());
+    EXPECT_EQ(a.contours, b.contours) << d.text;
+    EXPECT_TRUE(a.warnings.empty() && b.warnings.empty());
+  }
+  // Right to left really is another placement: the glyphs run the other way.
+  TextSpec ltr = Spec("\xd7\xa9\xd7\x9c");
+  ltr.font = "DejaVu Sans";
+  ltr.direction = "ltr";
+  TextSpec rtl = ltr;
+  rtl.direction = "rtl";
+  EXPECT_NE(ShapeText(ltr).contours, ShapeText(rtl).contours);
+}
+
 TEST(Text, DefaultFontAndExactMatchHaveNoFallback) {
   const TextOutlines t = ShapeText(Spec("x"));
   EXPECT_EQ(t.fallback, "");
