@@ -29,7 +29,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -127,10 +129,9 @@ bool HasString(FcPattern* match, const char* object, const FcChar8* want) {
   return false;
 }
 
-// Empty when the match is the font the pattern asks for (its family, and its style, weight and
-// slant where the pattern names them), else the sentence to warn with.
-std::string FallbackSentence(FcPattern* asked, FcPattern* match, const std::string& pattern,
-                             const std::string& usedName, const std::string& usedFile) {
+// Whether the match is the font the pattern asks for: its family, and its style, weight and
+// slant where the pattern names them.
+bool ExactMatch(FcPattern* asked, FcPattern* match) {
   bool exact = true;
   FcChar8* s = nullptr;
   if (FcPatternGetString(asked, FC_FAMILY, 0, &s) == FcResultMatch) {
@@ -145,9 +146,59 @@ std::string FallbackSentence(FcPattern* asked, FcPattern* match, const std::stri
       exact = exact && FcPatternGetInteger(match, object, 0, &got) == FcResultMatch && got == want;
     }
   }
-  if (exact) return {};
-  return "font " + Quoted(pattern) + " not found; using " + Quoted(usedName) + " (" + usedFile +
-         ") instead";
+  return exact;
+}
+
+// fontconfig's answer for a pattern: the file and face index of its best match.
+struct FontChoice {
+  bool found = false;
+  std::string file;
+  int index = 0;
+  bool exact = false;
+};
+
+FontChoice MatchFont(FcConfig* config, const std::string& pattern) {
+  PatternPtr asked(FcNameParse(reinterpret_cast<const FcChar8*>(pattern.c_str())));
+  if (!asked) {
+    throw std::invalid_argument("text(): font: " + Quoted(pattern) +
+                                " is not a fontconfig pattern (family:style=...)");
+  }
+  PatternPtr query(FcPatternDuplicate(asked.get()));
+  if (!query) throw std::bad_alloc();
+  FcPatternAddBool(query.get(), FC_OUTLINE, FcTrue);
+  FcPatternAddBool(query.get(), FC_SCALABLE, FcTrue);
+  FcConfigSubstitute(config, query.get(), FcMatchPattern);
+  FcDefaultSubstitute(query.get());
+  FcResult fcResult = FcResultNoMatch;
+  PatternPtr match(FcFontMatch(config, query.get(), &fcResult));
+  FcChar8* file = nullptr;
+  FontChoice choice;
+  if (!match || FcPatternGetString(match.get(), FC_FILE, 0, &file) != FcResultMatch ||
+      FcPatternGetInteger(match.get(), FC_INDEX, 0, &choice.index) != FcResultMatch) {
+    return choice;
+  }
+  choice.found = true;
+  choice.file = reinterpret_cast<const char*>(file);
+  choice.exact = ExactMatch(asked.get(), match.get());
+  return choice;
+}
+
+// The configuration never changes once built, so each pattern's match is looked up once (the
+// lookup is a good part of the cost of a short text).
+FontChoice CachedMatchFont(FcConfig* config, const std::string& pattern) {
+  static std::mutex mutex;
+  static std::map<std::string, FontChoice> cache;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(pattern);
+    if (it != cache.end()) return it->second;
+  }
+  FontChoice choice = MatchFont(config, pattern);
+  std::lock_guard<std::mutex> lock(mutex);
+  // Bounded: a model has a handful of fonts; a generated one with thousands starts over.
+  if (cache.size() >= 256) cache.clear();
+  cache.emplace(pattern, choice);
+  return choice;
 }
 
 // OpenSCAD's charmap choice: Unicode, else the first of its list of platform/encoding pairs.
@@ -433,28 +484,13 @@ TextOutlines ShapeText(const TextSpec& spec) {
     pattern = b == std::string::npos ? std::string() : pattern.substr(b, e - b + 1);
   }
   if (pattern.empty()) pattern = kDefaultFont;
-  PatternPtr asked(FcNameParse(reinterpret_cast<const FcChar8*>(pattern.c_str())));
-  if (!asked) {
-    throw std::invalid_argument("text(): font: " + Quoted(pattern) +
-                                " is not a fontconfig pattern (family:style=...)");
-  }
-  PatternPtr query(FcPatternDuplicate(asked.get()));
-  if (!query) throw std::bad_alloc();
-  FcPatternAddBool(query.get(), FC_OUTLINE, FcTrue);
-  FcPatternAddBool(query.get(), FC_SCALABLE, FcTrue);
-  FcConfigSubstitute(config, query.get(), FcMatchPattern);
-  FcDefaultSubstitute(query.get());
-  FcResult fcResult = FcResultNoMatch;
-  PatternPtr match(FcFontMatch(config, query.get(), &fcResult));
-  FcChar8* file = nullptr;
-  int index = 0;
-  if (!match || FcPatternGetString(match.get(), FC_FILE, 0, &file) != FcResultMatch ||
-      FcPatternGetInteger(match.get(), FC_INDEX, 0, &index) != FcResultMatch) {
+  const FontChoice choice = CachedMatchFont(config, pattern);
+  if (!choice.found) {
     warnings.push_back("fontconfig found no font for " + Quoted(pattern) +
                        "; text() renders nothing");
     return result;
   }
-  result.fontFile = reinterpret_cast<const char*>(file);
+  result.fontFile = choice.file;
 
   FT_Library libraryHandle = nullptr;
   if (FT_Init_FreeType(&libraryHandle) != 0) {
@@ -463,7 +499,7 @@ TextOutlines ShapeText(const TextSpec& spec) {
   }
   LibraryPtr library(libraryHandle);
   FT_Face faceHandle = nullptr;
-  if (FT_New_Face(library.get(), result.fontFile.c_str(), index, &faceHandle) != 0) {
+  if (FT_New_Face(library.get(), result.fontFile.c_str(), choice.index, &faceHandle) != 0) {
     throw std::invalid_argument("text(): font: FreeType cannot read the font file " +
                                 result.fontFile + " (fontconfig's match for " + Quoted(pattern) +
                                 ")");
@@ -471,8 +507,10 @@ TextOutlines ShapeText(const TextSpec& spec) {
   FacePtr face(faceHandle);
   result.fontName = std::string(face->family_name ? face->family_name : "") +
                     (face->style_name ? std::string(" ") + face->style_name : "");
-  result.fallback =
-      FallbackSentence(asked.get(), match.get(), pattern, result.fontName, result.fontFile);
+  if (!choice.exact) {
+    result.fallback = "font " + Quoted(pattern) + " not found; using " + Quoted(result.fontName) +
+                      " (" + result.fontFile + ") instead";
+  }
   SelectCharmap(face.get(), warnings);
   if (FT_Set_Char_Size(face.get(), 0, static_cast<FT_F26Dot6>(kOutlineScale), 100, 100) != 0) {
     throw std::invalid_argument("text(): font: FreeType cannot size the font " + result.fontFile);
