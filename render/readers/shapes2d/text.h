@@ -35,7 +35,11 @@ struct TextSpec {
 };
 
 struct TextOutlines {
-  Paths2 contours;       // the glyphs' contours, placed; filled by the non-zero rule
+  // The glyphs' contours, placed, as FreeType gives them (not united: outer contours and holes
+  // wind opposite ways). Filled by the non-zero rule they are the union of the glyphs, which is
+  // what OpenSCAD computes: a font winds the filled parts of all its glyphs the same way, so
+  // overlapping glyphs never cancel.
+  Paths2 contours;
   std::string fontFile;  // the font file used
   std::string fontName;  // its family and style
   // Empty when fontconfig found the font asked for; otherwise what was used instead, to warn
