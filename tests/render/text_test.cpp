@@ -346,8 +346,9 @@ TEST(Text, UnknownAlignmentWarnsAndActsAsOpenscadDefault) {
 }
 
 TEST(Text, RefusesSizeSpacingAndDeviationItCannotUse) {
-  for (double size : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
-    TextSpec s = Spec("a");
+  // 1e308: the fourth letter's outline lies beyond the largest double.
+  for (double size : {0.0, -1.0, std::nan(""), HUGE_VAL, 1e308}) {
+    TextSpec s = Spec("aaaa");
     s.size = size;
     try {
       ShapeText(s);

@@ -600,6 +600,15 @@ TextOutlines ShapeText(const TextSpec& spec) {
                        g.pos.y_advance * kPositionScale * spec.spacing);
     builder.FinishGlyph();
   }
+  // A size near the largest double overflows the coordinates.
+  for (const auto& contour : result.contours) {
+    for (const Vec2& v : contour) {
+      if (!v.allFinite()) {
+        throw std::invalid_argument("text(): size " + std::to_string(spec.size) +
+                                    " is too large: the outline's coordinates overflow");
+      }
+    }
+  }
   return result;
 }
 
