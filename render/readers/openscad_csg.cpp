@@ -694,6 +694,7 @@ class Builder {
       Fail(s, std::string("text(): ") + e.what());
     }
     if (!outlines.fallback.empty()) builder_.Warn(Origin(s), "text(): " + outlines.fallback);
+    for (const std::string& w : outlines.warnings) builder_.Warn(Origin(s), "text(): " + w);
     Polygons2 region = SanitizePaths(outlines.contours, FillRule::kNonZero);
     if (region.paths.empty()) return nullptr;
     return Shape2::Polygon(std::move(region.paths));
