@@ -15,9 +15,19 @@ struct Profile2D::Data {
     std::vector<uint32_t> children;
     Bounds2 bounds;
   };
+  // A box tree over a polygon leaf's edges, so a line visits the edges near it only (text
+  // outlines have thousands). Nodes in depth-first order: an inner node's first child follows
+  // it, `second` is the other; a leaf node holds order[first, first + count).
+  struct EdgeNode {
+    Bounds2 box;
+    uint32_t first = 0, count = 0, second = 0;
+  };
   struct Leaf {
     ProfileElement::Kind kind;
-    uint32_t first, count;  // element range
+    uint32_t first, count;        // element range
+    Bounds2 box;                  // of the element's points (segments) or the ellipse
+    std::vector<EdgeNode> index;  // empty: few edges, all visited
+    std::vector<uint32_t> order;  // edges relative to `first`, in the index's leaf order
   };
   std::vector<Node> nodes;  // children before parents; the root is last
   std::vector<Leaf> leaves;
@@ -68,11 +78,52 @@ void ComputeBounds(Data& d, uint32_t n) {
   node.bounds = b;
 }
 
+constexpr uint32_t kEdgesPerIndexLeaf = 4;
+constexpr uint32_t kIndexedLeafEdges = 16;  // fewer edges are all visited
+
+uint32_t BuildEdgeNodes(const Data& d, Data::Leaf& l, uint32_t lo, uint32_t hi) {
+  const uint32_t at = uint32_t(l.index.size());
+  l.index.emplace_back();
+  Bounds2 box;
+  for (uint32_t i = lo; i < hi; ++i) box.Extend(ElementBounds(d.elements[l.first + l.order[i]]));
+  l.index[at].box = box;
+  if (hi - lo <= kEdgesPerIndexLeaf) {
+    l.index[at].first = lo;
+    l.index[at].count = hi - lo;
+    return at;
+  }
+  // Median split of the edges' midpoints along the box's longer side.
+  const int axis = (box.hi - box.lo).x() >= (box.hi - box.lo).y() ? 0 : 1;
+  const uint32_t mid = lo + (hi - lo) / 2;
+  std::nth_element(l.order.begin() + lo, l.order.begin() + mid, l.order.begin() + hi,
+                   [&](uint32_t x, uint32_t y) {
+                     const ProfileElement &ex = d.elements[l.first + x],
+                                          &ey = d.elements[l.first + y];
+                     return (ex.a + ex.b)[axis] < (ey.a + ey.b)[axis];
+                   });
+  BuildEdgeNodes(d, l, lo, mid);
+  const uint32_t second = BuildEdgeNodes(d, l, mid, hi);
+  l.index[at].second = second;
+  return at;
+}
+
+// The leaf's box and, for a polygon of many edges, its edge index (after any change of points).
+void IndexLeaf(const Data& d, Data::Leaf& l) {
+  l.box = Bounds2();
+  for (uint32_t i = 0; i < l.count; ++i) l.box.Extend(ElementBounds(d.elements[l.first + i]));
+  l.index.clear();
+  l.order.clear();
+  if (l.kind != ProfileElement::kSegment || l.count < kIndexedLeafEdges) return;
+  for (uint32_t i = 0; i < l.count; ++i) l.order.push_back(i);
+  BuildEdgeNodes(d, l, 0, l.count);
+}
+
 std::shared_ptr<Data> LeafData(ProfileElement::Kind kind, std::vector<ProfileElement> elements) {
   auto d = std::make_shared<Data>();
   for (ProfileElement& e : elements) e.leaf = 0;
   d->elements = std::move(elements);
-  d->leaves.push_back(Data::Leaf{kind, 0, uint32_t(d->elements.size())});
+  d->leaves.push_back(Data::Leaf{kind, 0, uint32_t(d->elements.size()), {}, {}, {}});
+  IndexLeaf(*d, d->leaves.back());
   d->nodes.push_back(Data::Node{Data::kLeaf, 0, {}, {}});
   ComputeBounds(*d, 0);
   return d;
@@ -288,6 +339,7 @@ Profile2D Profile2D::Transformed(const Mat2& a, const Vec2& b) const {
     }
   }
   for (uint32_t n = 0; n < d->nodes.size(); ++n) ComputeBounds(*d, n);
+  for (Data::Leaf& l : d->leaves) IndexLeaf(*d, l);
   return Profile2D(d);
 }
 
@@ -331,17 +383,15 @@ void Profile2D::LeafLineSpans(uint32_t leaf, const Vec2& o, const Vec2& d, SpanL
   // and an edge along the line crosses nothing.
   // Crossings are computed from the line's closest approach to the leaf's centre, so their
   // coordinates stay of the polygon's size however far o is.
-  Bounds2 lb;
-  for (uint32_t i = 0; i < l.count; ++i) lb.Extend(data_->elements[l.first + i].a);
-  const double s0 = (lb.Center() - o).dot(d) / dd;
+  const double s0 = (l.box.Center() - o).dot(d) / dd;
   const Vec2 os = o + s0 * d;
   auto& crossings = tCrossings;
   crossings.clear();
-  for (uint32_t i = 0; i < l.count; ++i) {
+  auto edge = [&](uint32_t i) {
     const ProfileElement& e = data_->elements[l.first + i];
     const Vec2 ao = e.a - os, bo = e.b - os;
     const double sa = Cross(d, ao), sb = Cross(d, bo);
-    if ((sa >= 0) == (sb >= 0)) continue;
+    if ((sa >= 0) == (sb >= 0)) return;
     // An axis-parallel edge is met at one quotient, (x - o.x) / d.x, the one a box's slab or
     // a cap plane computes: solids that share such a face (a square's extrusion on a cube) then
     // meet at bit-identical t, with no seam between them.
@@ -361,6 +411,32 @@ void Profile2D::LeafLineSpans(uint32_t leaf, const Vec2& o, const Vec2& d, SpanL
       w = s0 + w / dd;
     }
     crossings.emplace_back(w, l.first + i);
+  };
+  if (l.index.empty()) {
+    for (uint32_t i = 0; i < l.count; ++i) edge(i);
+  } else {
+    // A node is skipped when its box lies strictly on one side of the line, beyond the
+    // rounding of the corners' side tests (so no edge inside can test as crossing).
+    uint32_t stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Data::EdgeNode& n = l.index[stack[--top]];
+      const Vec2 lo = n.box.lo - os, hi = n.box.hi - os;
+      const double c[4] = {Cross(d, lo), Cross(d, hi), Cross(d, Vec2(lo.x(), hi.y())),
+                           Cross(d, Vec2(hi.x(), lo.y()))};
+      const double margin = 8 * kMachineEpsilon * (std::abs(d.x()) + std::abs(d.y())) *
+                            std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
+      const double cmin = std::min({c[0], c[1], c[2], c[3]}),
+                   cmax = std::max({c[0], c[1], c[2], c[3]});
+      if (cmin > margin || cmax < -margin) continue;
+      if (n.count > 0) {
+        for (uint32_t k = n.first; k < n.first + n.count; ++k) edge(l.order[k]);
+      } else {
+        stack[top++] = n.second;
+        stack[top++] = uint32_t(&n - l.index.data()) + 1;
+      }
+    }
   }
   std::sort(crossings.begin(), crossings.end());
   for (size_t i = 0; i + 1 < crossings.size(); i += 2)

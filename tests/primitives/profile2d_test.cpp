@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
+#include <vector>
 
 namespace csgrt {
 namespace {
@@ -208,6 +211,38 @@ TEST(Profile2D, RandomLinesAgreeWithContains) {
       const double t = 3 * u(rng);
       ASSERT_EQ(s.ContainsT(t), p.Contains(o + t * d)) << "seed " << seed << " line " << i;
     }
+  }
+}
+
+// A polygon of many edges goes through its edge index: the crossings must be those of every
+// edge, computed here edge by edge (parity of sides, crossing by interpolation).
+TEST(Profile2D, ManyEdgesGiveEveryCrossing) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<std::vector<Vec2>> paths(2);
+  for (int i = 0; i < 700; ++i) {  // a ragged star and a ragged hole
+    const double a = 2 * kPi * i / 700, r = 3 + u(rng);
+    paths[0].emplace_back(r * std::cos(a), r * std::sin(a));
+    if (i % 2 == 0) paths[1].emplace_back(1.2 * std::cos(-a), 1.2 * std::sin(-a));
+  }
+  const Profile2D p = Profile2D::Polygon(paths);
+  auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
+  SpanList s;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec2 o(6 * u(rng), 6 * u(rng));
+    const Vec2 d = Vec2(u(rng), u(rng)).normalized();
+    std::vector<double> want;
+    for (const auto& path : paths)
+      for (size_t k = 0; k < path.size(); ++k) {
+        const Vec2 a = path[k] - o, b = path[(k + 1) % path.size()] - o;
+        const double sa = cross(d, a), sb = cross(d, b);
+        if ((sa >= 0) == (sb >= 0)) continue;
+        want.push_back((a + (b - a) * (sa / (sa - sb))).dot(d));
+      }
+    std::sort(want.begin(), want.end());
+    p.Spans(o, d, 0, s);
+    ASSERT_EQ(2 * s.size(), want.size()) << "line " << i << " " << s.ToString();
+    for (size_t k = 0; k < want.size(); ++k) EXPECT_NEAR(s.BoundaryAt(k).t, want[k], 1e-12);
   }
 }
 
