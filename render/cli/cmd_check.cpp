@@ -36,7 +36,7 @@ Command AddCheckCommand(CLI::App& app) {
   struct Args {
     std::string scene;
     std::string csv = "check.csv";
-    SceneOptions sceneOptions;  // --format, --facets, --limit
+    SceneOptions sceneOptions;  // --format, --facets, --limit, --werror
     reference::CheckOptions check;
     bool noPlot = false;
   };
@@ -65,7 +65,7 @@ Command AddCheckCommand(CLI::App& app) {
   return {sub, [args, levels] {
             args->check.levelsGiven = levels->count() > 0;
             const Scene scene = LoadScene(args->scene, ToLoadOptions(args->sceneOptions));
-            WarnAboutUnreadSceneOptions(args->sceneOptions, scene, stderr);
+            CheckSceneWarnings(args->sceneOptions, scene, stderr);
             if (!scene.root) throw InputError(args->scene, 0, 0, "the scene has no solid to check");
             // Opened before the check runs: a CSV with nowhere to go fails at once, not after the
             // Nef booleans.

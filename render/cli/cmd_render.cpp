@@ -33,7 +33,7 @@ struct RenderCommandOptions {
   int samples = 0;                 // 0: the scene's
   int threads = 0;                 // 0: the machine's cores
   bool noShadows = false;
-  SceneOptions sceneOptions;  // --format, --facets, --limit
+  SceneOptions sceneOptions;  // --format, --facets, --limit, --werror
   // OpenSCAD's camera conventions (render/readers/openscad_camera.h).
   std::string camera;      // --camera: 6 numbers (eye, centre) or 7 (gimbal)
   std::string projection;  // --projection: o or p
@@ -204,7 +204,7 @@ int Run(const RenderCommandOptions& o) {
 
   const auto t0 = Clock::now();
   Scene scene = LoadScene(o.scene, loadOptions);
-  WarnAboutUnreadSceneOptions(o.sceneOptions, scene, stderr);
+  CheckSceneWarnings(o.sceneOptions, scene, stderr);
   const auto t1 = Clock::now();
   const CsgTree tree = CompileSceneTree(scene);
   const auto t2 = Clock::now();

@@ -21,7 +21,7 @@ Command AddSpansCommand(CLI::App& app) {
     std::string scene;
     double tmin = 0;
     double tmax = std::numeric_limits<double>::infinity();
-    SceneOptions sceneOptions;  // --format, --facets, --limit
+    SceneOptions sceneOptions;  // --format, --facets, --limit, --werror
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
@@ -40,7 +40,7 @@ Command AddSpansCommand(CLI::App& app) {
                                "--tmin must not exceed --tmax (got " + std::to_string(args->tmin) +
                                    ", " + std::to_string(args->tmax) + ")");
             const Scene scene = LoadScene(args->scene, ToLoadOptions(args->sceneOptions));
-            WarnAboutUnreadSceneOptions(args->sceneOptions, scene, stderr);
+            CheckSceneWarnings(args->sceneOptions, scene, stderr);
             const CsgTree tree = CompileSceneTree(scene);
             SpansProtocol protocol(tree, TRange{args->tmin, args->tmax}, "<stdin>");
             protocol.Run(STDIN_FILENO, STDOUT_FILENO);

@@ -51,6 +51,9 @@ void AddSceneOptions(CLI::App* command, SceneOptions* options) {
       ->capture_default_str();
   command->add_option("--limit", options->limits,
                       "Change an input limit, NAME=VALUE (repeatable): " + SceneLimitNames());
+  command->add_flag("--werror", options->werror,
+                    "Treat warnings as errors: the warnings are printed and the command exits "
+                    "with status 2 before it renders or writes anything");
 }
 
 LoadOptions ToLoadOptions(const SceneOptions& options) {
@@ -73,6 +76,14 @@ int WarnAboutUnreadSceneOptions(const SceneOptions& options, const Scene& scene,
     ++warnings;
   }
   return warnings;
+}
+
+void CheckSceneWarnings(const SceneOptions& options, const Scene& scene, std::FILE* err) {
+  const size_t n = scene.warnings.size() + WarnAboutUnreadSceneOptions(options, scene, err);
+  if (!options.werror || n == 0) return;
+  throw InputError(scene.path, 0, 0,
+                   std::to_string(n) + (n == 1 ? " warning" : " warnings") +
+                       ", and --werror makes warnings errors");
 }
 
 std::string SceneLimitNames() {

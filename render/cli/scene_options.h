@@ -1,7 +1,7 @@
-// The options of every subcommand that reads a scene (render, spans, check): --format, --facets
-// and --limit NAME=VALUE, registered by one function and turned into the readers' LoadOptions by
-// another, so the commands cannot drift apart. E.g. `csgrt render big.json -o big.png --limit
-// maxNodes=1e7`.
+// The options of every subcommand that reads a scene (render, spans, check): --format, --facets,
+// --limit NAME=VALUE and --werror, registered by one function and turned into the readers'
+// LoadOptions by another, so the commands cannot drift apart. E.g. `csgrt render big.json -o
+// big.png --limit maxNodes=1e7`.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -18,10 +18,11 @@ struct SceneOptions {
   std::string format = "auto";
   std::string facets = "exact";
   std::vector<std::string> limits;  // NAME=VALUE, in the order given
+  bool werror = false;              // every warning is an error
 };
 
-// Registers --format, --facets and --limit on a subcommand, writing into *options (which must
-// outlive the parse).
+// Registers --format, --facets, --limit and --werror on a subcommand, writing into *options (which
+// must outlive the parse).
 void AddSceneOptions(CLI::App* command, SceneOptions* options);
 
 // The readers' options. Throws InputError("<command line>", ...) for a bad --limit.
@@ -31,6 +32,11 @@ LoadOptions ToLoadOptions(const SceneOptions& options);
 // reader does not read (today --facets=openscad on a scene that is not OpenSCAD), so nothing
 // given is dropped without a word. Returns how many warnings it printed.
 int WarnAboutUnreadSceneOptions(const SceneOptions& options, const Scene& scene, std::FILE* err);
+
+// What every command does once the scene is loaded (LoadScene has printed its warnings): the
+// warnings of WarnAboutUnreadSceneOptions, then, under --werror, an InputError on the scene
+// (exit status 2) when there was any warning, before anything is rendered or written.
+void CheckSceneWarnings(const SceneOptions& options, const Scene& scene, std::FILE* err);
 
 // Applies one "name=value" to limits. Throws InputError("<command line>", ...) naming the
 // accepted names for an unknown name, and for a value that is not a positive whole number in

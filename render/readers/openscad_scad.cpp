@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -21,6 +23,8 @@ extern char** environ;
 namespace csgrt {
 
 namespace {
+
+namespace fs = std::filesystem;
 
 // A temporary file that is removed when this goes out of scope, however the scope is left.
 class TempFile {
@@ -53,15 +57,115 @@ std::string ReadAll(const std::string& path) {
   return s.str();
 }
 
-// The first line of openscad's messages that says what went wrong.
-std::string FirstError(const std::string& log) {
+// One message openscad printed: "TAG: text" (ECHO, WARNING, DEPRECATED, ERROR, TRACE, ...) with
+// the lines that continue it (an echoed string with a newline), or an untagged line (tag empty).
+struct Message {
+  std::string tag;
+  std::string text;  // without "TAG: " and without the location
+  std::string raw;   // the lines as openscad printed them
+  SourceLoc where;   // the model's path with line 0 when openscad named no place
+};
+
+bool IsTag(const std::string& t) {
+  if (t == "ECHO" || t == "TRACE" || t == "DEPRECATED") return true;
+  // WARNING, ERROR and their kinds: FONT-WARNING, EXPORT-ERROR, UI-WARNING, PARSER-ERROR...
+  auto endsWith = [&](const std::string& e) {
+    return t.size() >= e.size() && t.compare(t.size() - e.size(), e.size(), e) == 0;
+  };
+  if (!endsWith("WARNING") && !endsWith("ERROR")) return false;
+  for (char c : t)
+    if (!(c >= 'A' && c <= 'Z') && c != '-') return false;
+  return true;
+}
+
+// openscad names a place as "... in file NAME, line N" at the end of a message, NAME relative to
+// the model's folder. Splits that off `text`; false when the text does not end so.
+bool SplitLocation(std::string* text, std::string* file, int* line) {
+  const size_t comma = text->rfind(", line ");
+  if (comma == std::string::npos) return false;
+  const std::string digits = text->substr(comma + 7);
+  if (digits.empty() || digits.size() > 9 ||
+      digits.find_first_not_of("0123456789") != std::string::npos)
+    return false;
+  const size_t in = text->rfind(" in file ", comma);
+  if (in == std::string::npos) return false;
+  *file = text->substr(in + 9, comma - in - 9);
+  *line = std::stoi(digits);
+  text->erase(in);
+  return true;
+}
+
+// The place openscad named, as the user would write it: the model's own path as given (never
+// the temporary .csg), another file (an include) by the model's folder as given joined with the
+// name openscad printed.
+std::string UserPath(const std::string& named, const std::string& model) {
+  const fs::path n(named);
+  fs::path p = n.is_absolute() ? n : (fs::path(model).parent_path() / n).lexically_normal();
+  std::error_code ec;
+  if (fs::equivalent(p, model, ec)) return model;
+  // An include openscad found by its library path or the working folder is named from there.
+  if (!fs::exists(p, ec) && fs::exists(n, ec)) p = n;
+  return p.string();
+}
+
+std::vector<Message> ParseMessages(const std::string& log, const std::string& model) {
+  std::vector<Message> out;
+  bool open = false;  // the last message may still continue on the next line
   std::istringstream in(log);
-  std::string line, fallback;
+  std::string line;
   while (std::getline(in, line)) {
-    if (line.rfind("ERROR", 0) == 0) return line;
-    if (fallback.empty() && !line.empty()) fallback = line;
+    const size_t colon = line.find(": ");
+    const std::string tag = colon == std::string::npos ? "" : line.substr(0, colon);
+    if (IsTag(tag)) {
+      out.push_back(Message{tag, line.substr(colon + 2), line, SourceLoc{model}});
+    } else if (open) {
+      out.back().text += "\n" + line;
+      out.back().raw += "\n" + line;
+    } else if (!line.empty()) {
+      out.push_back(Message{"", line, line, SourceLoc{model}});
+    }
+    if (out.empty()) continue;
+    Message& m = out.back();
+    std::string file;
+    int n = 0;
+    // A located message is complete; an unlocated one (ECHO) may go on.
+    if (!m.tag.empty() && SplitLocation(&m.text, &file, &n)) {
+      m.where = SourceLoc{UserPath(file, model), n};
+      open = false;
+    } else {
+      open = !m.tag.empty();
+    }
   }
-  return fallback;
+  return out;
+}
+
+bool IsWarning(const Message& m) {
+  return m.tag == "DEPRECATED" ||
+         (m.tag.size() >= 7 && m.tag.compare(m.tag.size() - 7, 7, "WARNING") == 0);
+}
+bool IsError(const Message& m) {
+  return m.tag.size() >= 5 && m.tag.compare(m.tag.size() - 5, 5, "ERROR") == 0;
+}
+
+// "deprecated: ...", "font: ..." for the kinds of warning other than plain WARNING.
+std::string WarningText(const Message& m) {
+  if (m.tag == "WARNING") return m.text;
+  if (m.tag == "DEPRECATED") return "deprecated: " + m.text;
+  std::string kind = m.tag.substr(0, m.tag.size() - 8);  // FONT-WARNING -> font
+  for (char& c : kind) c = static_cast<char>(c - 'A' + 'a');
+  return kind + ": " + m.text;
+}
+
+// The first error with the calls that led to it (openscad's TRACE lines after it), on one line.
+std::optional<InputError> FirstError(const std::vector<Message>& messages) {
+  for (size_t i = 0; i < messages.size(); ++i) {
+    if (!IsError(messages[i])) continue;
+    std::string text = messages[i].text;
+    for (size_t j = i + 1; j < messages.size() && messages[j].tag == "TRACE"; ++j)
+      text += "; " + messages[j].text + " at " + messages[j].where.ToString();
+    return InputError(messages[i].where, "openscad could not convert the model: " + text);
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -87,7 +191,7 @@ std::string FindOpenScad() {
 }
 
 Scene LoadOpenScadScadFile(const std::string& path, OpenScadFacets facets,
-                           const SceneLimits& limits) {
+                           const SceneLimits& limits, std::FILE* echo) {
   const std::string openscad = FindOpenScad();
   if (openscad.empty())
     throw InputError(path, 0, 0,
@@ -119,16 +223,45 @@ Scene LoadOpenScadScadFile(const std::string& path, OpenScadFacets facets,
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const std::string why = FirstError(ReadAll(log.path()));
-    throw InputError(path, 0, 0,
-                     "openscad could not convert the model" + (why.empty() ? "" : ": " + why));
+  const std::vector<Message> messages = ParseMessages(ReadAll(log.path()), path);
+  std::vector<Warning> warnings;
+  for (const Message& m : messages) {
+    if (m.tag == "ECHO" || m.tag.empty()) {
+      // What the model echoes is its author's output: shown as openscad shows it.
+      if (echo) std::fprintf(echo, "%s\n", m.raw.c_str());
+    } else if (IsWarning(m)) {
+      Warning w{m.where, WarningText(m)};
+      // openscad repeats a warning each time the code runs (up to five times in a row).
+      bool seen = false;
+      for (const Warning& o : warnings)
+        seen = seen || (o.where == w.where && o.message == w.message);
+      if (!seen) warnings.push_back(std::move(w));
+    }
+  }
+  const bool exited = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  // An ERROR ends openscad's evaluation (an assert, a recursion) and leaves an empty tree even
+  // when it exits with status 0: the model failed, as its STL export would.
+  std::optional<InputError> error = FirstError(messages);
+  if (!error && !exited) {
+    std::string first;
+    for (const Message& m : messages)
+      if (first.empty() && m.tag != "ECHO") first = m.raw;
+    error = InputError(
+        path, 0, 0, "openscad could not convert the model" + (first.empty() ? "" : ": " + first));
+  }
+  if (error) {
+    // The warnings before the error often say why (an unknown variable before a failed assert).
+    if (echo)
+      for (const Warning& w : warnings) std::fprintf(echo, "%s\n", w.ToString().c_str());
+    throw *error;
   }
   const std::string text = ReadAll(csg.path());
   CheckLimit(text.size(), limits.maxFileBytes, "maxFileBytes", SourceLoc{path},
              "the converted .csg is too large");
   Scene scene = ReadOpenScadCsg(text, path + " (as .csg)", facets, limits);
   scene.path = path;
+  // openscad's warnings come first: they are about the model's text, which it read first.
+  scene.warnings.insert(scene.warnings.begin(), warnings.begin(), warnings.end());
   return scene;
 }
 

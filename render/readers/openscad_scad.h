@@ -2,6 +2,7 @@
 // temporary file, removed afterwards), then read by render/readers/openscad_csg.h.
 #pragma once
 
+#include <cstdio>
 #include <string>
 
 #include "render/readers/openscad_csg.h"
@@ -13,11 +14,18 @@ namespace csgrt {
 // The full path of `openscad` found on PATH, or empty.
 std::string FindOpenScad();
 
-// Runs `openscad -o TMP.csg path` and reads the result. Errors: InputError on the .scad when
-// openscad is not on the PATH (one line saying so), when it fails (with its first ERROR line),
-// or for anything the .csg reader rejects (named "model.scad (as .csg)":LINE:COL, the line of
-// the converted tree).
+// Runs `openscad -o TMP.csg path` and reads the result. openscad's messages are relayed, never
+// pointing into the temporary .csg: each WARNING (and DEPRECATED, FONT-WARNING, ...) becomes a
+// Scene::warnings entry at the .scad file and line openscad named (an included file by the
+// model's folder joined with the name openscad printed; the model's path with line 0 when it
+// named none), once each, before the .csg reader's own; ECHO lines, and anything else it prints,
+// go to `echo` as openscad printed them (nullptr drops them).
+// Errors: InputError on the .scad when openscad is not on the PATH (one line saying so), when it
+// fails or prints an ERROR (an assert, a recursion: it then exports an empty tree even with exit
+// status 0), at that ERROR's file and line with the calls of its TRACE lines, after its warnings
+// went to `echo`; or for anything the .csg reader rejects (named "model.scad (as .csg)":LINE:COL,
+// the line of the converted tree).
 Scene LoadOpenScadScadFile(const std::string& path, OpenScadFacets facets = OpenScadFacets::kExact,
-                           const SceneLimits& limits = {});
+                           const SceneLimits& limits = {}, std::FILE* echo = nullptr);
 
 }  // namespace csgrt

@@ -91,7 +91,8 @@ Scene ReadScene(const std::string& path, const LoadOptions& options) {
       throw InputError(path, 0, 0, e.what());
     }
     if (format == "csg") return ReadOpenScadCsg(text, path, facets, options.limits);
-    return LoadOpenScadScadFile(path, facets, options.limits);
+    return LoadOpenScadScadFile(path, facets, options.limits,
+                                options.printWarnings ? stderr : nullptr);
   }
   if (format == "mit6837") return ReadMit6837Scene(text, path, options.limits);
   throw InputError(

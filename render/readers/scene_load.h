@@ -25,7 +25,8 @@ struct LoadOptions {
   // OpenSCAD (.csg, .scad): "exact" quadrics or "openscad" (tessellated as OpenSCAD 2021 does).
   std::string facets = "exact";
   // What was read but is not rendered (Scene::warnings) goes to stderr as FILE:LINE:COL: warning:
-  // ..., once per file and field; false leaves them to the caller.
+  // ..., once per file and field, and so do openscad's ECHO lines for a .scad model; false
+  // leaves the warnings to the caller and drops the ECHO lines.
   bool printWarnings = true;
 };
 
