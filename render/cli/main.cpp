@@ -1,4 +1,5 @@
 // csgrt: render CSG scenes, print their spans, check them against CGAL.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
@@ -63,6 +64,13 @@ int main(int argc, char** argv) {
   // Once per command line, not once per image it stands for.
   for (const std::string& w : warnings)
     std::fprintf(stderr, "csgrt: <command line>: warning: %s\n", w.c_str());
+  const bool werror = std::find(runs[0].begin(), runs[0].end(), "--werror") != runs[0].end();
+  if (werror && !warnings.empty()) {
+    std::fprintf(stderr,
+                 "csgrt: <command line>: %zu warning%s, and -werror makes warnings errors\n",
+                 warnings.size(), warnings.size() == 1 ? "" : "s");
+    return 2;
+  }
   for (std::vector<std::string>& run : runs) {
     std::vector<char*> v{argv[0]};
     for (std::string& a : run) v.push_back(a.data());

@@ -9,7 +9,7 @@ namespace {
 
 const char* const kKnownFlags[] = {
     "-input", "-size",    "-output", "-depth", "-normals",      "-shade_back", "-shadows",
-    "-stats", "-bounces", "-weight", "-gui",   "-tessellation", "-gouraud"};
+    "-stats", "-bounces", "-weight", "-gui",   "-tessellation", "-gouraud",    "-werror"};
 
 }  // namespace
 
@@ -23,7 +23,7 @@ bool IsMitCommandLine(const std::vector<std::string>& args) {
 std::vector<std::vector<std::string>> TranslateMitCommandLine(const std::vector<std::string>& args,
                                                               std::vector<std::string>* warnings) {
   std::string input, output, depthOut, normalsOut, width, height, near, far;
-  bool shadeBack = false, shadows = false, stats = false;
+  bool shadeBack = false, shadows = false, stats = false, werror = false;
   std::vector<std::string> unrendered;  // flags named in warnings already
   auto warn = [&](const std::string& flag, const std::string& message) {
     if (std::find(unrendered.begin(), unrendered.end(), flag) != unrendered.end()) return;
@@ -56,6 +56,8 @@ std::vector<std::vector<std::string>> TranslateMitCommandLine(const std::vector<
       shadows = true;
     } else if (a == "-stats") {
       stats = true;
+    } else if (a == "-werror") {
+      werror = true;
     } else if (a == "-bounces") {
       warn(a, "-bounces " + value(a) +
                   " is not rendered yet (reflection and refraction are not implemented); the "
@@ -76,7 +78,7 @@ std::vector<std::vector<std::string>> TranslateMitCommandLine(const std::vector<
     } else {
       throw std::invalid_argument("unknown MIT 6.837 flag \"" + a +
                                   "\" (csgrt accepts -input F -size W H -output F -depth NEAR "
-                                  "FAR F -normals F -shade_back -shadows -stats)");
+                                  "FAR F -normals F -shade_back -shadows -stats -werror)");
     }
   }
   if (input.empty()) throw std::invalid_argument("-input SCENE is missing");
@@ -87,6 +89,7 @@ std::vector<std::vector<std::string>> TranslateMitCommandLine(const std::vector<
   if (shadeBack) common.push_back("--shade-back");
   if (!shadows) common.push_back("--no-shadows");
   if (stats) common.push_back("--stats");
+  if (werror) common.push_back("--werror");
   std::vector<std::vector<std::string>> runs;
   auto add = [&](const std::string& out, std::vector<std::string> extra) {
     if (out.empty()) return;

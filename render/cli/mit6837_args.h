@@ -13,6 +13,7 @@
 //   -gui                   the course's OpenGL preview window: csgrt has none, so it warns.
 //   -tessellation T P, -gouraud   options of that preview's OpenGL drawing of spheres: they cannot
 //                          change a ray-traced image, so they are read and change nothing.
+// csgrt adds -werror (render --werror): the scene's warnings and those above are errors.
 #pragma once
 
 #include <string>

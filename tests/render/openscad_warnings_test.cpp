@@ -320,5 +320,35 @@ TEST_F(OpenScadWarnings, CommandLineWarningsCountUnderWerror) {
   EXPECT_EQ(r.out, "1 4 6\n");
 }
 
+// The MIT 6.837 command line renders through `csgrt render`: -werror (csgrt's, in the course's
+// style) makes its scene's warnings and its own flags' warnings errors.
+TEST_F(OpenScadWarnings, MitCommandLineWerror) {
+  const std::string phong =
+      std::string(CSGRT_SOURCE_DIR) + "/examples/mit6837/axes_and_spheres.txt";
+  Result r = Csgrt({"-input", phong, "-size", "8", "8", "-output", "a.tga", "-werror"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("warning: specularColor is not rendered yet"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("and --werror makes warnings errors"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "a.tga"));
+  Write("plain.txt",
+        "OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 5 }\n"
+        "Materials { numMaterials 1 Material { diffuseColor 1 0 0 } }\n"
+        "Group { numObjects 1 MaterialIndex 0 Sphere { center 0 0 0 radius 1 } }\n");
+  r = Csgrt({"-input", "plain.txt", "-size", "8", "8", "-output", "b.tga", "-werror"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_TRUE(fs::exists(dir_ / "b.tga"));
+  r = Csgrt(
+      {"-input", "plain.txt", "-size", "8", "8", "-output", "c.tga", "-bounces", "2", "-werror"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("csgrt: <command line>: warning: -bounces 2 is not rendered yet"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("csgrt: <command line>: 1 warning, and -werror makes warnings errors\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "c.tga"));
+}
+
 }  // namespace
 }  // namespace csgrt
