@@ -17,6 +17,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "csg/base/output_file.h"
 #include "render/readers/lexer.h"
 #include "render/readers/numbers.h"
 #include "render/readers/triangulate.h"
@@ -507,20 +508,21 @@ void WriteStlBinary(const PolyMesh& mesh, std::ostream& out) {
 }
 
 void SaveMesh(const PolyMesh& mesh, const std::string& path) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot write " + path);
-  switch (MeshFormatFromPath(path)) {
-    case MeshFormat::kObj:
-      WriteObj(mesh, f);
-      break;
-    case MeshFormat::kOff:
-      WriteOff(mesh, f);
-      break;
-    case MeshFormat::kStl:
-      WriteStlBinary(mesh, f);
-      break;
-  }
-  if (!f) throw std::runtime_error("cannot write " + path);
+  // The format first: an unknown extension must not leave even a temporary file.
+  const MeshFormat format = MeshFormatFromPath(path);
+  WriteFileAtomically(path, [&](std::ostream& f) {
+    switch (format) {
+      case MeshFormat::kObj:
+        WriteObj(mesh, f);
+        break;
+      case MeshFormat::kOff:
+        WriteOff(mesh, f);
+        break;
+      case MeshFormat::kStl:
+        WriteStlBinary(mesh, f);
+        break;
+    }
+  });
 }
 
 }  // namespace csgrt

@@ -48,7 +48,9 @@ void WriteObj(const PolyMesh& mesh, std::ostream& out);
 void WriteOff(const PolyMesh& mesh, std::ostream& out);
 void WriteStlAscii(const PolyMesh& mesh, std::ostream& out, const std::string& solidName = "mesh");
 void WriteStlBinary(const PolyMesh& mesh, std::ostream& out);
-// By extension (.stl is written binary); throws std::runtime_error if the file cannot be written.
+// By extension (.stl is written binary), through the atomic writer (csg/base/output_file.h): an
+// InputError for an unknown extension, an OutputError when the file cannot be written, and then
+// an earlier file is left as it was.
 void SaveMesh(const PolyMesh& mesh, const std::string& path);
 
 }  // namespace csgrt
