@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -151,24 +152,38 @@ bool IsError(const Message& m) {
 std::string WarningText(const Message& m) {
   if (m.tag == "WARNING") return m.text;
   if (m.tag == "DEPRECATED") return "deprecated: " + m.text;
-  std::string kind = m.tag.substr(0, m.tag.size() - 8);  // FONT-WARNING -> font
-  for (char& c : kind) c = static_cast<char>(c - 'A' + 'a');
+  std::string kind = m.tag.substr(0, m.tag.size() - 7);  // FONT-WARNING -> font
+  if (!kind.empty() && kind.back() == '-') kind.pop_back();
+  for (char& c : kind) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return kind + ": " + m.text;
 }
 
-// The first error with the calls that led to it (openscad's TRACE lines after it), on one line.
-std::optional<InputError> FirstError(const std::vector<Message>& messages) {
-  for (size_t i = 0; i < messages.size(); ++i) {
-    if (!IsError(messages[i])) continue;
-    std::string text = messages[i].text;
-    for (size_t j = i + 1; j < messages.size() && messages[j].tag == "TRACE"; ++j)
-      text += "; " + messages[j].text + " at " + messages[j].where.ToString();
-    return InputError(messages[i].where, "openscad could not convert the model: " + text);
-  }
-  return std::nullopt;
-}
-
 }  // namespace
+
+OpenScadMessages ParseOpenScadMessages(const std::string& log, const std::string& model) {
+  const std::vector<Message> messages = ParseMessages(log, model);
+  OpenScadMessages out;
+  for (size_t i = 0; i < messages.size(); ++i) {
+    const Message& m = messages[i];
+    if (m.tag == "ECHO" || m.tag.empty()) {
+      out.echo += m.raw + "\n";
+    } else if (IsWarning(m)) {
+      Warning w{m.where, WarningText(m)};
+      // openscad repeats a warning each time the code runs (up to five times in a row).
+      bool seen = false;
+      for (const Warning& o : out.warnings)
+        seen = seen || (o.where == w.where && o.message == w.message);
+      if (!seen) out.warnings.push_back(std::move(w));
+    } else if (IsError(m) && !out.error) {
+      // With the calls that led to it (openscad's TRACE lines after it), on one line.
+      std::string text = m.text;
+      for (size_t j = i + 1; j < messages.size() && messages[j].tag == "TRACE"; ++j)
+        text += "; " + messages[j].text + " at " + messages[j].where.ToString();
+      out.error = InputError(m.where, "openscad could not convert the model: " + text);
+    }
+  }
+  return out;
+}
 
 std::string FindOpenScad() {
   const char* path = std::getenv("PATH");
@@ -223,37 +238,25 @@ Scene LoadOpenScadScadFile(const std::string& path, OpenScadFacets facets,
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  const std::vector<Message> messages = ParseMessages(ReadAll(log.path()), path);
-  std::vector<Warning> warnings;
-  for (const Message& m : messages) {
-    if (m.tag == "ECHO" || m.tag.empty()) {
-      // What the model echoes is its author's output: shown as openscad shows it.
-      if (echo) std::fprintf(echo, "%s\n", m.raw.c_str());
-    } else if (IsWarning(m)) {
-      Warning w{m.where, WarningText(m)};
-      // openscad repeats a warning each time the code runs (up to five times in a row).
-      bool seen = false;
-      for (const Warning& o : warnings)
-        seen = seen || (o.where == w.where && o.message == w.message);
-      if (!seen) warnings.push_back(std::move(w));
-    }
-  }
-  const bool exited = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  OpenScadMessages said = ParseOpenScadMessages(ReadAll(log.path()), path);
+  // What the model echoes is its author's output: shown as openscad shows it.
+  if (echo) std::fputs(said.echo.c_str(), echo);
   // An ERROR ends openscad's evaluation (an assert, a recursion) and leaves an empty tree even
-  // when it exits with status 0: the model failed, as its STL export would.
-  std::optional<InputError> error = FirstError(messages);
-  if (!error && !exited) {
+  // when it exits with status 0: the model failed, as its STL export does.
+  if (!said.error && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+    // Then the first thing it said that is not the model's own output.
+    std::istringstream lines(said.echo);
     std::string first;
-    for (const Message& m : messages)
-      if (first.empty() && m.tag != "ECHO") first = m.raw;
-    error = InputError(
+    while (std::getline(lines, first) && (first.empty() || first.rfind("ECHO: ", 0) == 0)) {
+    }
+    said.error = InputError(
         path, 0, 0, "openscad could not convert the model" + (first.empty() ? "" : ": " + first));
   }
-  if (error) {
+  if (said.error) {
     // The warnings before the error often say why (an unknown variable before a failed assert).
     if (echo)
-      for (const Warning& w : warnings) std::fprintf(echo, "%s\n", w.ToString().c_str());
-    throw *error;
+      for (const Warning& w : said.warnings) std::fprintf(echo, "%s\n", w.ToString().c_str());
+    throw *said.error;
   }
   const std::string text = ReadAll(csg.path());
   CheckLimit(text.size(), limits.maxFileBytes, "maxFileBytes", SourceLoc{path},
@@ -261,7 +264,7 @@ Scene LoadOpenScadScadFile(const std::string& path, OpenScadFacets facets,
   Scene scene = ReadOpenScadCsg(text, path + " (as .csg)", facets, limits);
   scene.path = path;
   // openscad's warnings come first: they are about the model's text, which it read first.
-  scene.warnings.insert(scene.warnings.begin(), warnings.begin(), warnings.end());
+  scene.warnings.insert(scene.warnings.begin(), said.warnings.begin(), said.warnings.end());
   return scene;
 }
 

@@ -3,8 +3,11 @@
 #pragma once
 
 #include <cstdio>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "csg/base/input_error.h"
 #include "render/readers/openscad_csg.h"
 #include "render/readers/scene_load.h"
 #include "render/scene.h"
@@ -13,6 +16,14 @@ namespace csgrt {
 
 // The full path of `openscad` found on PATH, or empty.
 std::string FindOpenScad();
+
+// What openscad printed while converting `model`, sorted (see LoadOpenScadScadFile).
+struct OpenScadMessages {
+  std::vector<Warning> warnings;    // WARNING, DEPRECATED, FONT-WARNING, ...: once each, in order
+  std::string echo;                 // ECHO and untagged lines as printed, each ending in '\n'
+  std::optional<InputError> error;  // the first ERROR, with the calls of its TRACE lines
+};
+OpenScadMessages ParseOpenScadMessages(const std::string& log, const std::string& model);
 
 // Runs `openscad -o TMP.csg path` and reads the result. openscad's messages are relayed, never
 // pointing into the temporary .csg: each WARNING (and DEPRECATED, FONT-WARNING, ...) becomes a

@@ -116,6 +116,52 @@ class OpenScadWarnings : public testing::ScratchFiles {
 
 using Lines = std::vector<std::string>;
 
+// What openscad prints, sorted without running it: the forms are those of openscad 2021.01.
+TEST(OpenScadMessages, KindsLocationsAndContinuations) {
+  const OpenScadMessages m = ParseOpenScadMessages(
+      "ECHO: \"two\nlines\"\n"
+      "WARNING: Ignoring unknown variable 'x' in file main.scad, line 3\n"
+      "WARNING: Ignoring unknown variable 'x' in file main.scad, line 3\n"
+      "DEPRECATED: The assign() module will be removed in future releases. Use a regular "
+      "assignment instead. in file lib.scad, line 12\n"
+      "FONT-WARNING: Can't get font Nope\n"
+      "EXPORT-WARNING: Exported object may not be a valid 2-manifold\n"
+      "WARNING: a message\nover two lines in file main.scad, line 4\n"
+      "Fontconfig warning: something outside openscad\n"
+      "ECHO: 1\n",
+      "parts/main.scad");
+  std::vector<std::string> got;
+  for (const Warning& w : m.warnings) got.push_back(w.ToString());
+  EXPECT_EQ(got,
+            (std::vector<std::string>{
+                "parts/main.scad:3: warning: Ignoring unknown variable 'x'",
+                "parts/lib.scad:12: warning: deprecated: The assign() module will be removed in "
+                "future releases. Use a regular assignment instead.",
+                "parts/main.scad: warning: font: Can't get font Nope",
+                "parts/main.scad: warning: export: Exported object may not be a valid 2-manifold",
+                "parts/main.scad:4: warning: a message\nover two lines"}));
+  EXPECT_EQ(m.echo,
+            "ECHO: \"two\nlines\"\nFontconfig warning: something outside openscad\nECHO: 1\n");
+  EXPECT_FALSE(m.error);
+}
+
+TEST(OpenScadMessages, TheFirstErrorWithItsCalls) {
+  const OpenScadMessages m = ParseOpenScadMessages(
+      "WARNING: Ignoring unknown variable 'q' in file m.scad, line 1\n"
+      "ERROR: Recursion detected calling function 'f' in file m.scad, line 2\n"
+      "TRACE: called by 'f' in file m.scad, line 3\n"
+      "TRACE: called by 'g' in file inc/x.scad, line 9\n"
+      "ERROR: a second one in file m.scad, line 5\n",
+      "m.scad");
+  ASSERT_TRUE(m.error);
+  EXPECT_EQ(m.error->where(), (SourceLoc{"m.scad", 2, 0}));
+  EXPECT_EQ(m.error->message(),
+            "openscad could not convert the model: Recursion detected calling function 'f'; "
+            "called by 'f' at m.scad:3; called by 'g' at inc/x.scad:9");
+  EXPECT_EQ(m.warnings.size(), 1u);
+  EXPECT_EQ(m.echo, "");
+}
+
 #define NEED_OPENSCAD() \
   if (!HaveOpenScad()) GTEST_SKIP() << "openscad is not on the PATH (CI installs it)"
 
