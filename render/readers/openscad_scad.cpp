@@ -32,12 +32,16 @@ class TempFile {
  public:
   explicit TempFile(const std::string& suffix) {
     const char* dir = std::getenv("TMPDIR");
-    std::string pattern = std::string(dir && *dir ? dir : "/tmp") + "/csgrt-XXXXXX" + suffix;
+    const std::string folder = dir && *dir ? dir : "/tmp";
+    // Absolute: openscad resolves a relative output path against the model's folder.
+    std::error_code ec;
+    const fs::path absolute = fs::absolute(folder, ec);
+    const std::string pattern = (ec ? folder : absolute.string()) + "/csgrt-XXXXXX" + suffix;
     std::vector<char> buf(pattern.begin(), pattern.end());
     buf.push_back('\0');
     const int fd = ::mkstemps(buf.data(), static_cast<int>(suffix.size()));
     if (fd < 0)
-      throw std::runtime_error("cannot create a temporary file in " + pattern + ": " +
+      throw std::runtime_error("cannot create a temporary file in " + folder + ": " +
                                std::strerror(errno));
     ::close(fd);
     path_ = buf.data();
@@ -160,9 +164,29 @@ std::string WarningText(const Message& m) {
 
 }  // namespace
 
-OpenScadMessages ParseOpenScadMessages(const std::string& log, const std::string& model) {
-  const std::vector<Message> messages = ParseMessages(log, model);
+OpenScadMessages ParseOpenScadMessages(const std::string& log, const std::string& model,
+                                       const std::string& tempCsg) {
   OpenScadMessages out;
+  // A line naming the temporary .csg says openscad could not write it ("Can't open file ... for
+  // export", with status 0): the model is not read. Named without the temporary path, which
+  // means nothing to the user.
+  std::string rest;
+  std::istringstream in(log);
+  for (std::string line; std::getline(in, line);) {
+    if (tempCsg.empty() || line.find(tempCsg) == std::string::npos) {
+      rest += line + "\n";
+      continue;
+    }
+    if (out.error) continue;
+    for (size_t at; (at = line.find(tempCsg)) != std::string::npos;)
+      line.replace(at, tempCsg.size(), "<temporary .csg>");
+    const char* dir = std::getenv("TMPDIR");
+    out.error = InputError(model, 0, 0,
+                           "openscad could not write its .csg export to the temporary folder " +
+                               fs::path(tempCsg).parent_path().string() +
+                               (dir && *dir ? " (TMPDIR)" : "") + ": " + line);
+  }
+  const std::vector<Message> messages = ParseMessages(rest, model);
   for (size_t i = 0; i < messages.size(); ++i) {
     const Message& m = messages[i];
     if (m.tag == "ECHO" || m.tag.empty()) {
@@ -238,7 +262,7 @@ Scene LoadOpenScadScadFile(const std::string& path, OpenScadFacets facets,
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  OpenScadMessages said = ParseOpenScadMessages(ReadAll(log.path()), path);
+  OpenScadMessages said = ParseOpenScadMessages(ReadAll(log.path()), path, csg.path());
   // What the model echoes is its author's output: shown as openscad shows it.
   if (echo) std::fputs(said.echo.c_str(), echo);
   // An ERROR ends openscad's evaluation (an assert, a recursion) and leaves an empty tree even

@@ -17,13 +17,16 @@ namespace csgrt {
 // The full path of `openscad` found on PATH, or empty.
 std::string FindOpenScad();
 
-// What openscad printed while converting `model`, sorted (see LoadOpenScadScadFile).
+// What openscad printed while converting `model`, sorted (see LoadOpenScadScadFile). A line
+// naming `tempCsg` (the export's temporary file: openscad could not write it, yet exits with
+// status 0) is an error that names the temporary folder instead.
 struct OpenScadMessages {
   std::vector<Warning> warnings;    // WARNING, DEPRECATED, FONT-WARNING, ...: once each, in order
   std::string echo;                 // ECHO and untagged lines as printed, each ending in '\n'
   std::optional<InputError> error;  // the first ERROR, with the calls of its TRACE lines
 };
-OpenScadMessages ParseOpenScadMessages(const std::string& log, const std::string& model);
+OpenScadMessages ParseOpenScadMessages(const std::string& log, const std::string& model,
+                                       const std::string& tempCsg = "");
 
 // Runs `openscad -o TMP.csg path` and reads the result. openscad's messages are relayed, never
 // pointing into the temporary .csg: each WARNING (and DEPRECATED, FONT-WARNING, ...) becomes a

@@ -162,6 +162,18 @@ TEST(OpenScadMessages, TheFirstErrorWithItsCalls) {
   EXPECT_EQ(m.echo, "");
 }
 
+TEST(OpenScadMessages, AnExportOpenScadCouldNotWriteIsAnErrorWithoutItsPath) {
+  const OpenScadMessages m =
+      ParseOpenScadMessages("ECHO: 1\nCan't open file \"/t/csgrt-Ab12Cd.csg\" for export\n",
+                            "m.scad", "/t/csgrt-Ab12Cd.csg");
+  ASSERT_TRUE(m.error);
+  EXPECT_EQ(std::string(m.error->what()).find("csgrt-"), std::string::npos) << m.error->what();
+  EXPECT_NE(m.error->message().find("could not write its .csg export to the temporary folder /t"),
+            std::string::npos)
+      << m.error->what();
+  EXPECT_EQ(m.echo, "ECHO: 1\n");
+}
+
 #define NEED_OPENSCAD() \
   if (!HaveOpenScad()) GTEST_SKIP() << "openscad is not on the PATH (CI installs it)"
 
@@ -322,6 +334,19 @@ TEST_F(OpenScadWarnings, WerrorFailsBeforeWritingAndKeepsTheEarlierFile) {
   EXPECT_EQ(r.status, 0);
   EXPECT_EQ(r.out, "1 9 10\n");  // the cube's, without the sphere openscad dropped
   EXPECT_EQ(Count(r.err, "warning:"), 1u) << r.err;
+}
+
+// openscad resolves a relative output path against the model's folder: the temporary .csg is
+// named absolutely, so a relative TMPDIR works too.
+TEST_F(OpenScadWarnings, ARelativeTmpdirStillConverts) {
+  NEED_OPENSCAD();
+  fs::create_directories(dir_ / "models");
+  Write("models/semi.scad", "cube(1) sphere(1);\n");
+  ::setenv("TMPDIR", "tmpdir", 1);  // dir_/tmpdir, where csgrt runs
+  const Result r = Csgrt({"spans", "models/semi.scad"}, "0.5 0.5 10 0 0 -1\n");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "1 9 10\n");
+  EXPECT_EQ(r.err, "models/semi.scad:1: warning: module cube() does not support child modules\n");
 }
 
 TEST_F(OpenScadWarnings, EchoReachesStderrNotStdout) {
