@@ -1,0 +1,607 @@
+#include "render/readers/shapes2d/polygons.h"
+
+#include <polyclipping/clipper.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <unordered_set>
+#include <utility>
+
+namespace csgrt {
+
+namespace {
+
+// OpenSCAD 2021.01 converts to Clipper's integers at a fixed 2^16 per unit, truncating toward
+// zero (a double converted to an integer); measured against openscad itself: 1 + 0.7 / 2^16
+// comes back as 1, 1 + 1.4 / 2^16 as 1 + 1 / 2^16, at 1 and at 1000 alike.
+constexpr double kClipperScale = 65536.0;
+// toPolygon2d's CleanPolygon distance: 0.001 units.
+constexpr double kCleaningDistance = 0.001 * kClipperScale;
+// Clipper refuses coordinates beyond its hiRange (2^62 - 1); converting a larger double to a
+// 64-bit integer is undefined, so refuse it first.
+constexpr double kClipperRange = 4611686018427387904.0;  // 2^62
+// offset(delta)'s miter limit in OpenSCAD: large enough that no corner is squared off.
+constexpr double kMiterLimit = 1000000.0;
+
+ClipperLib::Path ToPath(const std::vector<Vec2>& pts) {
+  ClipperLib::Path p;
+  p.reserve(pts.size());
+  for (const Vec2& v : pts) {
+    const double x = v.x() * kClipperScale, y = v.y() * kClipperScale;
+    if (!(std::abs(x) < kClipperRange) || !(std::abs(y) < kClipperRange))
+      throw std::invalid_argument("polygon point (" + std::to_string(v.x()) + ", " +
+                                  std::to_string(v.y()) +
+                                  ") is not finite or beyond Clipper's range (|coordinate| < "
+                                  "7.0e13)");
+    p.emplace_back(static_cast<ClipperLib::cInt>(x), static_cast<ClipperLib::cInt>(y));
+  }
+  return p;
+}
+
+ClipperLib::Paths ToPaths(const Paths2& paths) {
+  ClipperLib::Paths out;
+  out.reserve(paths.size());
+  for (const auto& p : paths) out.push_back(ToPath(p));
+  return out;
+}
+
+// OpenSCAD's toPolygon2d: the tree's contours in its depth-first order, each cleaned; contours
+// that cleaning reduces below three points are dropped. Clipper's tree gives outlines
+// counter-clockwise and holes clockwise.
+Polygons2 FromTree(const ClipperLib::PolyTree& tree, double cleaning = kCleaningDistance) {
+  Polygons2 out;
+  for (const ClipperLib::PolyNode* n = tree.GetFirst(); n; n = n->GetNext()) {
+    ClipperLib::Path cleaned;
+    ClipperLib::CleanPolygon(n->Contour, cleaned, cleaning);
+    if (cleaned.size() < 3) continue;
+    std::vector<Vec2> path;
+    path.reserve(cleaned.size());
+    for (const auto& ip : cleaned)
+      path.emplace_back(1.0 * ip.X / kClipperScale, 1.0 * ip.Y / kClipperScale);
+    out.paths.push_back(std::move(path));
+  }
+  return out;
+}
+
+ClipperLib::PolyFillType FillOf(FillRule r) {
+  switch (r) {
+    case FillRule::kEvenOdd:
+      return ClipperLib::pftEvenOdd;
+    case FillRule::kNonZero:
+      return ClipperLib::pftNonZero;
+    case FillRule::kPositive:
+      return ClipperLib::pftPositive;
+  }
+  return ClipperLib::pftEvenOdd;
+}
+
+double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+double SignedArea(const std::vector<Vec2>& p) {
+  double a = 0;
+  for (size_t i = 0, n = p.size(); i < n; ++i) a += Cross(p[i], p[(i + 1) % n]);
+  return 0.5 * a;
+}
+
+// Crossing-number membership (boundary points either way).
+bool InsidePath(const Vec2& q, const std::vector<Vec2>& p) {
+  bool in = false;
+  for (size_t i = 0, n = p.size(), j = n - 1; i < n; j = i++) {
+    const Vec2 &a = p[i], &b = p[j];
+    if ((a.y() > q.y()) != (b.y() > q.y()) &&
+        q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
+      in = !in;
+  }
+  return in;
+}
+
+// ---- Cap triangulation ------------------------------------------------------------------------
+// The caps only need some triangulation of the region on the profile's own vertices (they are
+// planar, so OpenSCAD's choice, libtess2's, does not change the solid): each outline with its
+// holes bridged in, then ear clipping of the weakly simple ring that makes.
+
+struct CapVertex {
+  Vec2 p;
+  uint32_t id;
+};
+
+// Direction d leaves vertex v into the region, which lies to the left of a -> v -> b.
+bool InCone(const Vec2& a, const Vec2& v, const Vec2& b, const Vec2& d) {
+  const Vec2 e0 = a - v, e1 = b - v;
+  if (Cross(v - a, b - v) >= 0) return Cross(e1, d) > 0 && Cross(d, e0) > 0;
+  return !(Cross(e0, d) >= 0 && Cross(d, e1) >= 0);
+}
+
+// Segments pq and ab cross at a point interior to both.
+bool ProperlyCross(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2& b) {
+  const double d1 = Cross(q - p, a - p), d2 = Cross(q - p, b - p);
+  const double d3 = Cross(b - a, p - a), d4 = Cross(b - a, q - a);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+bool SegmentBlocked(const Vec2& m, const Vec2& p, const std::vector<CapVertex>& ring) {
+  for (size_t i = 0, n = ring.size(); i < n; ++i) {
+    const Vec2 &a = ring[i].p, &b = ring[(i + 1) % n].p;
+    if (a == m || a == p || b == m || b == p) continue;
+    if (ProperlyCross(m, p, a, b)) return true;
+  }
+  return false;
+}
+
+// Splices hole (clockwise) into ring (counter-clockwise) through a bridge from the hole's
+// rightmost vertex to the nearest ring vertex it can see.
+void BridgeHole(std::vector<CapVertex>& ring, const std::vector<CapVertex>& hole,
+                const std::vector<std::vector<CapVertex>>& pending) {
+  size_t mi = 0;
+  for (size_t i = 1; i < hole.size(); ++i)
+    if (hole[i].p.x() > hole[mi].p.x() ||
+        (hole[i].p.x() == hole[mi].p.x() && hole[i].p.y() < hole[mi].p.y()))
+      mi = i;
+  const size_t hn = hole.size();
+  const Vec2 m = hole[mi].p, mPrev = hole[(mi + hn - 1) % hn].p, mNext = hole[(mi + 1) % hn].p;
+  size_t best = SIZE_MAX, nearest = 0;
+  double bestD = kInf, nearestD = kInf;
+  for (size_t i = 0, n = ring.size(); i < n; ++i) {
+    const Vec2& p = ring[i].p;
+    const double d = (p - m).squaredNorm();
+    if (d < nearestD) nearestD = d, nearest = i;
+    if (d >= bestD) continue;
+    if (p != m) {
+      if (!InCone(ring[(i + n - 1) % n].p, p, ring[(i + 1) % n].p, m - p)) continue;
+      if (!InCone(mPrev, m, mNext, p - m)) continue;
+    }
+    if (SegmentBlocked(m, p, ring) || SegmentBlocked(m, p, hole)) continue;
+    bool blocked = false;
+    for (const auto& h : pending)
+      if ((blocked = SegmentBlocked(m, p, h))) break;
+    if (blocked) continue;
+    bestD = d, best = i;
+  }
+  if (best == SIZE_MAX) best = nearest;  // degenerate input: keep the mesh closed regardless
+  std::vector<CapVertex> merged;
+  merged.reserve(ring.size() + hn + 2);
+  merged.insert(merged.end(), ring.begin(), ring.begin() + static_cast<ptrdiff_t>(best) + 1);
+  for (size_t k = 0; k <= hn; ++k) merged.push_back(hole[(mi + k) % hn]);
+  merged.push_back(ring[best]);
+  merged.insert(merged.end(), ring.begin() + static_cast<ptrdiff_t>(best) + 1, ring.end());
+  ring = std::move(merged);
+}
+
+bool PointInTriangle(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& p) {
+  return Cross(b - a, p - a) >= 0 && Cross(c - b, p - b) >= 0 && Cross(a - c, p - c) >= 0;
+}
+
+// Ear clipping of a counter-clockwise, weakly simple ring; triangles counter-clockwise.
+void EarClip(std::vector<CapVertex> ring, std::vector<std::array<uint32_t, 3>>& out) {
+  auto emit = [&](const CapVertex& a, const CapVertex& b, const CapVertex& c) {
+    if (a.id != b.id && b.id != c.id && a.id != c.id) out.push_back({a.id, b.id, c.id});
+  };
+  while (ring.size() > 3) {
+    const size_t n = ring.size();
+    size_t ear = SIZE_MAX;
+    // Pass 0: strictly convex ears with no other vertex in them; pass 1: flat ones (collinear
+    // or spike vertices); pass 2: the most convex vertex, so clipping always ends.
+    for (int pass = 0; pass < 2 && ear == SIZE_MAX; ++pass) {
+      for (size_t i = 0; i < n && ear == SIZE_MAX; ++i) {
+        const Vec2 &a = ring[(i + n - 1) % n].p, &b = ring[i].p, &c = ring[(i + 1) % n].p;
+        const double cr = Cross(b - a, c - b);
+        if (pass == 0 ? !(cr > 0) : cr != 0) continue;
+        bool empty = true;
+        if (pass == 0) {
+          for (size_t k = 0; k < n && empty; ++k) {
+            const Vec2& p = ring[k].p;
+            if (p == a || p == b || p == c) continue;
+            if (PointInTriangle(a, b, c, p)) empty = false;
+          }
+        }
+        if (empty) ear = i;
+      }
+    }
+    if (ear == SIZE_MAX) {
+      double bestCr = -kInf;
+      for (size_t i = 0; i < n; ++i) {
+        const Vec2 &a = ring[(i + n - 1) % n].p, &b = ring[i].p, &c = ring[(i + 1) % n].p;
+        const double cr = Cross(b - a, c - b);
+        if (cr > bestCr) bestCr = cr, ear = i;
+      }
+    }
+    emit(ring[(ear + n - 1) % n], ring[ear], ring[(ear + 1) % n]);
+    ring.erase(ring.begin() + static_cast<ptrdiff_t>(ear));
+  }
+  if (ring.size() == 3) emit(ring[0], ring[1], ring[2]);
+}
+
+// Triangles (counter-clockwise in the plane) of a sanitized set whose path k, vertex i has the
+// id ids[k][i].
+std::vector<std::array<uint32_t, 3>> TriangulateCap(const Polygons2& poly,
+                                                    const std::vector<std::vector<uint32_t>>& ids) {
+  const size_t np = poly.paths.size();
+  std::vector<double> area(np);
+  std::vector<size_t> outlines, holes;
+  for (size_t k = 0; k < np; ++k) {
+    area[k] = SignedArea(poly.paths[k]);
+    (area[k] >= 0 ? outlines : holes).push_back(k);
+  }
+  std::vector<std::vector<size_t>> holesOf(np);
+  for (size_t h : holes) {
+    size_t owner = SIZE_MAX;
+    double ownerArea = kInf;
+    for (const Vec2& q : poly.paths[h]) {
+      for (size_t o : outlines)
+        if (area[o] < ownerArea && area[o] >= -area[h] && InsidePath(q, poly.paths[o]))
+          owner = o, ownerArea = area[o];
+      if (owner != SIZE_MAX) break;
+    }
+    if (owner == SIZE_MAX) {  // numerically lost: the largest outline keeps the mesh closed
+      for (size_t o : outlines)
+        if (owner == SIZE_MAX || area[o] > area[owner]) owner = o;
+    }
+    if (owner != SIZE_MAX) holesOf[owner].push_back(h);
+  }
+  auto ringOf = [&](size_t k) {
+    std::vector<CapVertex> r;
+    for (size_t i = 0; i < poly.paths[k].size(); ++i) r.push_back({poly.paths[k][i], ids[k][i]});
+    return r;
+  };
+  std::vector<std::array<uint32_t, 3>> tris;
+  for (size_t o : outlines) {
+    std::vector<CapVertex> ring = ringOf(o);
+    std::vector<std::vector<CapVertex>> pending;
+    for (size_t h : holesOf[o]) pending.push_back(ringOf(h));
+    std::sort(pending.begin(), pending.end(), [](const auto& a, const auto& b) {
+      auto maxX = [](const auto& r) {
+        double x = -kInf;
+        for (const auto& v : r) x = std::max(x, v.p.x());
+        return x;
+      };
+      return maxX(a) > maxX(b);
+    });
+    while (!pending.empty()) {
+      std::vector<CapVertex> hole = std::move(pending.front());
+      pending.erase(pending.begin());
+      BridgeHole(ring, hole, pending);
+    }
+    EarClip(std::move(ring), tris);
+  }
+  return tris;
+}
+
+uint64_t EdgeKey(uint32_t a, uint32_t b) { return (uint64_t{a} << 32) | b; }
+
+// Appends a cap oriented against the walls: a cap edge on the boundary must run opposite to
+// the walls' use of it.
+void AddCap(PolyMesh& m, std::vector<std::array<uint32_t, 3>> cap,
+            const std::unordered_set<uint64_t>& wallEdges) {
+  bool flip = false;
+  for (const auto& t : cap) {
+    bool found = false;
+    for (int e = 0; e < 3 && !found; ++e) {
+      const uint32_t a = t[e], b = t[(e + 1) % 3];
+      if (wallEdges.count(EdgeKey(a, b)))
+        flip = true, found = true;
+      else if (wallEdges.count(EdgeKey(b, a)))
+        found = true;
+    }
+    if (found) break;
+  }
+  for (auto& t : cap) {
+    if (flip) std::swap(t[1], t[2]);
+    m.triangles.push_back(t);
+  }
+}
+
+std::unordered_set<uint64_t> EdgesOf(const PolyMesh& m) {
+  std::unordered_set<uint64_t> s;
+  for (const auto& t : m.triangles)
+    for (int e = 0; e < 3; ++e) s.insert(EdgeKey(t[e], t[(e + 1) % 3]));
+  return s;
+}
+
+// Reverses every triangle when the mesh encloses negative volume, so it faces outward.
+void OrientOutward(PolyMesh& m) {
+  double v6 = 0;
+  for (const auto& t : m.triangles) {
+    const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+    v6 += a.dot(b.cross(c));
+  }
+  if (v6 < 0)
+    for (auto& t : m.triangles) std::swap(t[1], t[2]);
+}
+
+// OpenSCAD's slice counts (src/calc.cc of 2021.01) for linear_extrude without `slices`.
+constexpr double kGridFine = 0.00000095367431640625;
+
+int HelixSlices(double rSqr, double height, double twist, const OpenScadResolution& res) {
+  twist = std::fabs(twist);
+  const int minSlices = std::max(static_cast<int>(std::ceil(twist / 120.0)), 1);
+  if (std::sqrt(rSqr) < kGridFine || !std::isfinite(res.fn)) return minSlices;
+  if (res.fn > 0.0) return std::max(static_cast<int>(std::ceil(twist / 360.0 * res.fn)), minSlices);
+  const int faSlices = static_cast<int>(std::ceil(twist / res.fa));
+  const double t = twist * M_PI / 180.0, c = height / t;
+  const int fsSlices = static_cast<int>(std::ceil(t * std::sqrt(rSqr + c * c) / res.fs));
+  return std::max(std::min(faSlices, fsSlices), minSlices);
+}
+
+double ArchimedesLength(double a, double theta) {
+  return 0.5 * a * (theta * std::sqrt(1 + theta * theta) + std::asinh(theta));
+}
+
+int ConicalHelixSlices(double rSqr, double height, double twist, double scale,
+                       const OpenScadResolution& res) {
+  twist = std::fabs(twist);
+  const double r = std::sqrt(rSqr);
+  const int minSlices = std::max(static_cast<int>(std::ceil(twist / 120.0)), 1);
+  if (r < kGridFine || !std::isfinite(res.fn)) return minSlices;
+  if (res.fn > 0.0) return std::max(static_cast<int>(std::ceil(twist * res.fn / 360)), minSlices);
+  const double rads = twist * M_PI / 180.0;
+  const double angleEnd = scale > 1 ? rads * scale / (scale - 1) : rads / (1 - scale);
+  const double angleStart = angleEnd - rads;
+  const double a = r / angleEnd;
+  const double spiral = ArchimedesLength(a, angleEnd) - ArchimedesLength(a, angleStart);
+  const double total = std::sqrt(spiral * spiral + height * height);
+  const int fsSlices = static_cast<int>(std::ceil(total / res.fs));
+  const int faSlices = static_cast<int>(std::ceil(twist / res.fa));
+  return std::max(std::min(faSlices, fsSlices), minSlices);
+}
+
+int DiagonalSlices(double deltaSqr, double height, const OpenScadResolution& res) {
+  if (std::sqrt(deltaSqr) < kGridFine || !std::isfinite(res.fn)) return 1;
+  if (res.fn > 0.0) return std::max(static_cast<int>(res.fn), 1);
+  return std::max(static_cast<int>(std::ceil(std::sqrt(deltaSqr + height * height) / res.fs)), 1);
+}
+
+int LinearSlices(const Polygons2& p, double height, double twist, const Vec2& scale,
+                 const OpenScadResolution& res) {
+  double maxRSqr = 0, maxDeltaSqr = 0;
+  for (const auto& path : p.paths)
+    for (const Vec2& v : path) {
+      maxRSqr = std::fmax(maxRSqr, v.squaredNorm());
+      maxDeltaSqr = std::fmax(maxDeltaSqr, (v - v.cwiseProduct(scale)).squaredNorm());
+    }
+  const bool uniform = scale.x() == scale.y();
+  if (twist != 0) {
+    if (scale.x() == 1.0 && scale.y() == 1.0) return HelixSlices(maxRSqr, height, twist, res);
+    if (!uniform)
+      return std::max(DiagonalSlices(maxDeltaSqr, height, res),
+                      HelixSlices(maxRSqr, height, twist, res));
+    return ConicalHelixSlices(maxRSqr, height, twist, scale.x(), res);
+  }
+  return uniform ? 1 : DiagonalSlices(maxDeltaSqr, height, res);
+}
+
+}  // namespace
+
+Bounds2 Polygons2::Bounds() const {
+  Bounds2 b;
+  for (const auto& p : paths)
+    for (const Vec2& v : p) b.Extend(v);
+  return b;
+}
+
+Polygons2 SanitizePaths(const Paths2& paths, FillRule rule) {
+  ClipperLib::Paths in = ToPaths(paths);
+  // OpenSCAD turns every path of an unsanitized polygon counter-clockwise before its even-odd
+  // union (orientation does not change an even-odd fill); the winding rules need the paths as
+  // given.
+  if (rule == FillRule::kEvenOdd)
+    for (auto& p : in)
+      if (!ClipperLib::Orientation(p)) std::reverse(p.begin(), p.end());
+  ClipperLib::Clipper c;
+  c.AddPaths(in, ClipperLib::ptSubject, true);
+  ClipperLib::PolyTree tree;
+  c.Execute(ClipperLib::ctUnion, tree, FillOf(rule), FillOf(rule));
+  return FromTree(tree);
+}
+
+Polygons2 CombinePolygons(PolygonOp op, const std::vector<Polygons2>& operands) {
+  if (operands.empty()) return {};
+  // One child is copied as it is (OpenSCAD's applyToChildren2D), not run through Clipper.
+  if (operands.size() == 1) return operands.front();
+  ClipperLib::PolyTree tree;
+  ClipperLib::Clipper c;
+  if (op == PolygonOp::kIntersection) {
+    for (const auto& o : operands)
+      if (o.paths.empty()) return {};
+    // Clipper intersects a subject with the union of the clips: a chain of binary steps.
+    ClipperLib::Paths source = ToPaths(operands[0].paths);
+    for (size_t i = 1; i < operands.size(); ++i) {
+      c.Clear();
+      c.AddPaths(source, ClipperLib::ptSubject, true);
+      c.AddPaths(ToPaths(operands[i].paths), ClipperLib::ptClip, true);
+      c.Execute(ClipperLib::ctIntersection, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+      if (i + 1 < operands.size()) ClipperLib::PolyTreeToPaths(tree, source);
+    }
+    return FromTree(tree);
+  }
+  for (size_t i = 0; i < operands.size(); ++i)
+    c.AddPaths(ToPaths(operands[i].paths), i == 0 ? ClipperLib::ptSubject : ClipperLib::ptClip,
+               true);
+  c.Execute(op == PolygonOp::kUnion ? ClipperLib::ctUnion : ClipperLib::ctDifference, tree,
+            ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  return FromTree(tree);
+}
+
+Polygons2 OffsetPolygons(const Polygons2& in, OffsetJoin join, double amount,
+                         const OpenScadResolution& res, double arcTolerance) {
+  if (in.paths.empty()) return {};
+  if (!std::isfinite(amount)) throw std::invalid_argument("offset amount is not finite");
+  const ClipperLib::JoinType jt = join == OffsetJoin::kRound   ? ClipperLib::jtRound
+                                  : join == OffsetJoin::kMiter ? ClipperLib::jtMiter
+                                                               : ClipperLib::jtSquare;
+  double tolerance = arcTolerance;
+  if (!(tolerance > 0)) {
+    // OpenSCAD: the deviation of a regular n-gon inscribed in a circle of radius |amount|,
+    // n = the fragments of |amount|. Clipper turns it back into (about) n steps per turn.
+    const double n = OpenScadFragments(std::abs(amount), res);
+    tolerance = std::abs(amount) * (1 - OpenScadCosDegrees(180 / n));
+  }
+  ClipperLib::ClipperOffset co(kMiterLimit, tolerance * kClipperScale);
+  co.AddPaths(ToPaths(in.paths), jt, ClipperLib::etClosedPolygon);
+  ClipperLib::PolyTree tree;
+  co.Execute(tree, amount * kClipperScale);
+  // OpenSCAD's cleaning drops every vertex within 0.001 of its neighbours' chord, which would
+  // undo a finer requested deviation: an override cleans at a tenth of it instead.
+  return FromTree(tree, arcTolerance > 0
+                            ? std::min(kCleaningDistance, 0.1 * arcTolerance * kClipperScale)
+                            : kCleaningDistance);
+}
+
+Polygons2 TransformPolygons(const Polygons2& in, const Mat2& a, const Vec2& b) {
+  Polygons2 out;
+  const bool mirror = a.determinant() < 0;
+  for (const auto& p : in.paths) {
+    std::vector<Vec2> q;
+    q.reserve(p.size());
+    for (const Vec2& v : p)
+      q.emplace_back(a(0, 0) * v.x() + a(0, 1) * v.y() + b.x(),
+                     a(1, 0) * v.x() + a(1, 1) * v.y() + b.y());
+    if (mirror) std::reverse(q.begin(), q.end());
+    out.paths.push_back(std::move(q));
+  }
+  return out;
+}
+
+Profile2D ProfileOf(const Polygons2& polygons) {
+  if (polygons.paths.empty()) throw std::invalid_argument("ProfileOf: the polygon set is empty");
+  return Profile2D::Polygon(polygons.paths);
+}
+
+PolyMesh OpenScadLinearExtrudeMesh(const Polygons2& profile, double height, bool center, int slices,
+                                   double twistDegrees, const Vec2& scaleIn,
+                                   const OpenScadResolution& res) {
+  PolyMesh m;
+  if (profile.paths.empty() || !(height > 0)) return m;
+  const Vec2 scale = scaleIn.cwiseMax(Vec2::Zero());  // OpenSCAD clamps a negative scale to 0
+  const double h1 = center ? -height / 2.0 : 0, h2 = center ? height / 2.0 : height;
+  const size_t s =
+      slices > 0 ? static_cast<size_t>(slices)
+                 : static_cast<size_t>(LinearSlices(profile, height, twistDegrees, scale, res));
+  const bool apex = scale.x() == 0 && scale.y() == 0;
+
+  // Ring k of path p: OpenSCAD's add_slice transform, Scaling(scale_k) * Rotation2D(-rot_k),
+  // with rot_k, scale_k and h_k computed as it computes them, so that consecutive slices
+  // share their rings exactly.
+  const size_t np = profile.paths.size();
+  std::vector<std::vector<std::vector<uint32_t>>> ids(s + 1);
+  for (auto& r : ids) r.resize(np);
+  for (size_t k = 0; k <= s; ++k) {
+    const double rot = twistDegrees * k / s;
+    const double hk = h1 + (h2 - h1) * k / s;
+    const double sx = 1 - (1 - scale.x()) * k / s, sy = 1 - (1 - scale.y()) * k / s;
+    // OpenSCAD's exact sin/cos of degrees: a quarter turn lands on exact coordinates.
+    const double c = OpenScadCosDegrees(-rot), sn = OpenScadSinDegrees(-rot);
+    const double m00 = sx * c, m01 = sx * -sn, m10 = sy * sn, m11 = sy * c;
+    const bool top = k == s;
+    uint32_t apexId = 0;
+    if (top && apex) {
+      apexId = static_cast<uint32_t>(m.vertices.size());
+      m.vertices.emplace_back(0.0, 0.0, hk);
+    }
+    for (size_t p = 0; p < np; ++p) {
+      for (const Vec2& v : profile.paths[p]) {
+        if (top && apex) {
+          ids[k][p].push_back(apexId);
+          continue;
+        }
+        const Vec3 q(m00 * v.x() + m01 * v.y(), m10 * v.x() + m11 * v.y(), hk);
+        // A top flattened by a zero scale: consecutive vertices that coincide are one, as
+        // OpenSCAD drops the wall triangles between them.
+        if (top && (scale.x() == 0 || scale.y() == 0) && !ids[k][p].empty() &&
+            m.vertices[ids[k][p].back()] == q) {
+          ids[k][p].push_back(ids[k][p].back());
+          continue;
+        }
+        ids[k][p].push_back(static_cast<uint32_t>(m.vertices.size()));
+        m.vertices.push_back(q);
+      }
+    }
+  }
+  // Walls. Each quad is split along its shorter diagonal in the plane (OpenSCAD 2021's
+  // add_slice; lengths within 10 ppm count as equal), from the lower ring's edge start to the
+  // upper ring's edge end ("first") or the other one. Equal ones go "first" for a positive
+  // twist on an outline, the other way for a twist <= 0 or a hole. A top with a zero scale
+  // drops the second triangle of the quads whose upper edge collapsed.
+  const bool anyZero = scale.x() == 0 || scale.y() == 0, anyNonZero = !apex;
+  const bool backTwist = twistDegrees <= 0;  // rot_{k+1} <= rot_k
+  for (size_t k = 0; k < s; ++k) {
+    const bool topSlice = k + 1 == s;
+    for (size_t p = 0; p < np; ++p) {
+      const bool flip = (SignedArea(profile.paths[p]) < 0) != backTwist;
+      const auto &lo = ids[k][p], &hi = ids[k + 1][p];
+      const size_t n = lo.size();
+      for (size_t i = 0; i < n; ++i) {
+        const size_t j = (i + 1) % n;
+        const uint32_t prev1 = lo[i], curr1 = lo[j], prev2 = hi[i], curr2 = hi[j];
+        auto xy = [&](uint32_t v) { return Vec2(m.vertices[v].x(), m.vertices[v].y()); };
+        const double l1 = (xy(prev1) - xy(curr2)).norm(), l2 = (xy(curr1) - xy(prev2)).norm();
+        const int diff = 2 * std::fabs(l1 - l2) * 1e5 > l1 + l2 ? (l1 < l2 ? -1 : 1) : 0;
+        const bool first = diff == -1 || (diff == 0 && !flip);
+        const bool second = !topSlice || !anyZero || (anyNonZero && xy(prev2) != xy(curr2));
+        if (first) {
+          m.triangles.push_back({curr1, curr2, prev1});
+          if (second) m.triangles.push_back({prev2, prev1, curr2});
+        } else {
+          m.triangles.push_back({curr1, prev2, prev1});
+          if (second) m.triangles.push_back({curr1, curr2, prev2});
+        }
+      }
+    }
+  }
+  const auto walls = EdgesOf(m);
+  AddCap(m, TriangulateCap(profile, ids[0]), walls);
+  if (!apex) AddCap(m, TriangulateCap(profile, ids[s]), walls);
+  OrientOutward(m);
+  return m;
+}
+
+PolyMesh OpenScadRotateExtrudeMesh(const Polygons2& profile, double angleDegrees,
+                                   const OpenScadResolution& res) {
+  PolyMesh m;
+  if (profile.paths.empty()) return m;
+  double minX = 0, maxX = 0;
+  for (const auto& p : profile.paths)
+    for (const Vec2& v : p) minX = std::fmin(minX, v.x()), maxX = std::fmax(maxX, v.x());
+  const bool full = angleDegrees == 360;
+  const unsigned fragments = static_cast<unsigned>(
+      std::fmax(OpenScadFragments(maxX - minX, res) * std::abs(angleDegrees) / 360, 1));
+  // OpenSCAD reverses each ring (fill_ring's flip) for these cases; it only changes which
+  // diagonal each (planar) quad gets, kept here so the triangles match its output.
+  const bool flip = (minX >= 0 && angleDegrees > 0 && !full) || (minX < 0 && full);
+  // A full turn starts on the -X axis (OpenSCAD keeps it for older models); a partial one
+  // starts on +X and turns counter-clockwise about +z.
+  const unsigned rings = full ? fragments : fragments + 1;
+  const size_t np = profile.paths.size();
+  std::vector<std::vector<std::vector<uint32_t>>> ids(rings);
+  for (auto& r : ids) r.resize(np);
+  for (unsigned k = 0; k < rings; ++k) {
+    const double a = full ? -90 + k * 360.0 / fragments : 90 - k * angleDegrees / fragments;
+    const double sa = OpenScadSinDegrees(a), ca = OpenScadCosDegrees(a);
+    for (size_t p = 0; p < np; ++p)
+      for (const Vec2& v : profile.paths[p]) {
+        ids[k][p].push_back(static_cast<uint32_t>(m.vertices.size()));
+        m.vertices.emplace_back(v.x() * sa, v.x() * ca, v.y());
+      }
+  }
+  for (size_t p = 0; p < np; ++p) {
+    const size_t n = profile.paths[p].size();
+    auto at = [&](unsigned k, size_t i) { return ids[k % rings][p][flip ? n - 1 - i : i]; };
+    for (unsigned j = 0; j < fragments; ++j) {
+      for (size_t i = 0; i < n; ++i) {
+        const size_t i1 = (i + 1) % n;
+        m.triangles.push_back({at(j, i), at(j + 1, i1), at(j, i1)});
+        m.triangles.push_back({at(j, i), at(j + 1, i), at(j + 1, i1)});
+      }
+    }
+  }
+  if (!full) {
+    const auto walls = EdgesOf(m);
+    AddCap(m, TriangulateCap(profile, ids[0]), walls);
+    AddCap(m, TriangulateCap(profile, ids[fragments]), walls);
+  }
+  OrientOutward(m);
+  return m;
+}
+
+}  // namespace csgrt
