@@ -26,7 +26,10 @@ struct Polygons2 {
 };
 
 // The region `paths` fill under `rule`, cleaned as OpenSCAD cleans a polygon() or an imported
-// outline (Clipper union at OpenSCAD's fixed-point scale). Self-intersections resolve by the rule.
+// outline (Clipper union at OpenSCAD 2021's fixed 2^16 per unit, coordinates truncated toward
+// zero; vertices within 0.001 of their neighbours' chord dropped). Self-intersections resolve by
+// the rule. Throws std::invalid_argument for a non-finite point or one beyond Clipper's range
+// (|coordinate| >= 2^46, about 7e13), where OpenSCAD skips the polygon with a warning.
 Polygons2 SanitizePaths(const Paths2& paths, FillRule rule);
 
 enum class PolygonOp { kUnion, kDifference, kIntersection };
@@ -36,7 +39,9 @@ Polygons2 CombinePolygons(PolygonOp op, const std::vector<Polygons2>& operands);
 // offset(r = ...) (kRound, arcs divided as OpenSCAD divides them from $fn/$fa/$fs) or
 // offset(delta = ..., chamfer = false/true) (kMiter / kChamfer), as OpenSCAD 2021 computes it.
 // `arcTolerance` > 0 overrides OpenSCAD's arc division with a maximum deviation of the round
-// joins from the true arcs (the exact mode's choice). amount < 0 shrinks.
+// joins from the true arcs (the exact mode's choice); the result is then cleaned at a tenth of
+// it instead of OpenSCAD's 0.001, so the deviation stays within about 1.1 arcTolerance plus the
+// 2^-16 grid. amount < 0 shrinks.
 enum class OffsetJoin { kRound, kMiter, kChamfer };
 Polygons2 OffsetPolygons(const Polygons2& in, OffsetJoin join, double amount,
                          const OpenScadResolution& res, double arcTolerance = 0);
@@ -47,7 +52,9 @@ Polygons2 TransformPolygons(const Polygons2& in, const Mat2& a, const Vec2& b);
 
 // linear_extrude and rotate_extrude exactly as OpenSCAD 2021 builds them (slices, twist, scale,
 // fragments, the start angle), closed and outward-oriented (counter-clockwise seen from
-// outside). `slices` <= 0 means "not given" (OpenSCAD's own choice from twist and $fn/$fa/$fs).
+// outside). `slices` <= 0 means "not given" (OpenSCAD 2021's own choice: from twist, scale and
+// $fn/$fa/$fs through the profile's largest radius and the height; openscad treats a given
+// slices < 1 the same way).
 // Inputs are validated by the caller (height > 0 and finite; angle in (0, 360]).
 PolyMesh OpenScadLinearExtrudeMesh(const Polygons2& profile, double height, bool center, int slices,
                                    double twistDegrees, const Vec2& scale,
