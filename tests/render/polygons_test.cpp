@@ -467,8 +467,24 @@ TEST(LinearExtrude, SlicesChosenAsOpenScad) {
                       "linear_extrude(height=10, scale=[0.5,1]) square(5);", FlatInZ);
   const PolyMesh wedge = OpenScadLinearExtrudeMesh(s, 10, false, 2, 30, Vec2(0, 1), kDefault);
   ExpectSolid(wedge);
-  // A top flattened to a segment: closed and outward (openscad splits its zero-area quads
-  // there differently, so only the solid is checked).
+  CompareWithOpenScad(
+      wedge, "linear_extrude(height=10, slices=2, twist=30, scale=[0,1]) square(5);", FlatInZ);
+  // Tops flattened to segments by one zero scale, with a hole, both twist directions.
+  const Polygons2 holed = CombinePolygons(PolygonOp::kDifference, {Sq(-3, -3, 6), Sq(-1, -1.5, 2)});
+  const std::vector<std::pair<std::string, Vec2>> scales = {
+      {"[0,1]", Vec2(0, 1)}, {"[1,0]", Vec2(1, 0)}, {"[0,0.5]", Vec2(0, 0.5)}};
+  for (const auto& [text, scale] : scales)
+    for (const double twist : {30.0, -30.0, 0.0})
+      for (const int n : {1, 2}) {
+        const PolyMesh f = OpenScadLinearExtrudeMesh(holed, 10, false, n, twist, scale, kDefault);
+        ExpectSolid(f);
+        CompareWithOpenScad(f,
+                            "linear_extrude(height=10, slices=" + std::to_string(n) +
+                                ", twist=" + Fmt(twist) + ", scale=" + text +
+                                ") difference() { translate([-3,-3]) square(6);"
+                                " translate([-1,-1.5]) square(2); }",
+                            FlatInZ);
+      }
 }
 
 // ---- rotate_extrude ---------------------------------------------------------------------------

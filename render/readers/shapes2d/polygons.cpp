@@ -506,13 +506,6 @@ PolyMesh OpenScadLinearExtrudeMesh(const Polygons2& profile, double height, bool
           continue;
         }
         const Vec3 q(m00 * v.x() + m01 * v.y(), m10 * v.x() + m11 * v.y(), hk);
-        // A top flattened by a zero scale: consecutive vertices that coincide are one, as
-        // OpenSCAD drops the wall triangles between them.
-        if (top && (scale.x() == 0 || scale.y() == 0) && !ids[k][p].empty() &&
-            m.vertices[ids[k][p].back()] == q) {
-          ids[k][p].push_back(ids[k][p].back());
-          continue;
-        }
         ids[k][p].push_back(static_cast<uint32_t>(m.vertices.size()));
         m.vertices.push_back(q);
       }
@@ -521,9 +514,10 @@ PolyMesh OpenScadLinearExtrudeMesh(const Polygons2& profile, double height, bool
   // Walls. Each quad is split along its shorter diagonal in the plane (OpenSCAD 2021's
   // add_slice; lengths within 10 ppm count as equal), from the lower ring's edge start to the
   // upper ring's edge end ("first") or the other one. Equal ones go "first" for a positive
-  // twist on an outline, the other way for a twist <= 0 or a hole. A top with a zero scale
-  // drops the second triangle of the quads whose upper edge collapsed.
-  const bool anyZero = scale.x() == 0 || scale.y() == 0, anyNonZero = !apex;
+  // twist on an outline, the other way for a twist <= 0 or a hole. An apex drops each quad's
+  // second triangle. (Measured against
+  // openscad's STL for twists of -270 to 270 degrees per slice, holes and scales.)
+  const bool anyZero = scale.x() == 0 || scale.y() == 0;
   const bool backTwist = twistDegrees <= 0;  // rot_{k+1} <= rot_k
   for (size_t k = 0; k < s; ++k) {
     const bool topSlice = k + 1 == s;
@@ -537,8 +531,13 @@ PolyMesh OpenScadLinearExtrudeMesh(const Polygons2& profile, double height, bool
         auto xy = [&](uint32_t v) { return Vec2(m.vertices[v].x(), m.vertices[v].y()); };
         const double l1 = (xy(prev1) - xy(curr2)).norm(), l2 = (xy(curr1) - xy(prev2)).norm();
         const int diff = 2 * std::fabs(l1 - l2) * 1e5 > l1 + l2 ? (l1 < l2 ? -1 : 1) : 0;
-        const bool first = diff == -1 || (diff == 0 && !flip);
-        const bool second = !topSlice || !anyZero || (anyNonZero && xy(prev2) != xy(curr2));
+        // Under a top flattened by a zero scale openscad takes the other diagonal (measured
+        // for scales [0, 1], [1, 0] and [0, 0.5], twists -30, 0 and 30, one and two slices).
+        const bool first = (diff == -1 || (diff == 0 && !flip)) != (topSlice && anyZero);
+        // OpenSCAD also drops the second triangle where one zero scale collapses the upper
+        // edge to a point; it has no area, and the mesh keeps it to stay closed (a flattened
+        // top keeps its own zero-area cap for the same reason).
+        const bool second = !(topSlice && apex);
         if (first) {
           m.triangles.push_back({curr1, curr2, prev1});
           if (second) m.triangles.push_back({prev2, prev1, curr2});
