@@ -67,7 +67,10 @@ std::string Fmt(double v) {
   std::string r = s.str();
   return r == "-0" ? "0" : r;
 }
-std::string Key(const Vec3& v) { return Fmt(v.x()) + " " + Fmt(v.y()) + " " + Fmt(v.z()); }
+// openscad's STL export rounds to float before printing (a value of -4.5085952 prints as
+// -4.50859).
+std::string FmtF(double v) { return Fmt(static_cast<float>(v)); }
+std::string Key(const Vec3& v) { return FmtF(v.x()) + " " + FmtF(v.y()) + " " + FmtF(v.z()); }
 std::string Key2(const Vec2& v) { return Fmt(v.x()) + " " + Fmt(v.y()); }
 
 bool HaveOpenScad() { return std::system("command -v openscad > /dev/null 2>&1") == 0; }
@@ -388,6 +391,78 @@ TEST(Polygons, TransformMirrorsKeepOrientation) {
   EXPECT_THROW(ProfileOf(Polygons2{}), std::invalid_argument);
 }
 
+TEST(Polygons, GridMatchesOpenScadToTenDigits) {
+  // openscad's STL has 6 digits; scaling the residual x - 1 by 1e6 after the extrusion shows
+  // the quantized x to about 1e-11.
+  const Polygons2 p = SanitizePaths({{{0, 0}, {1 + 1.4 / 65536, 0}, {0, 1}}}, FillRule::kEvenOdd);
+  PolyMesh m = OpenScadLinearExtrudeMesh(p, 1, false, 0, 0, Vec2(1, 1), kDefault);
+  for (Vec3& v : m.vertices) v = Vec3((v.x() - 1) * 1e6, (v.y() - 1) * 1e6, v.z());
+  CompareWithOpenScad(m,
+                      "scale([1e6,1e6,1]) translate([-1,-1,0]) linear_extrude(1)"
+                      " polygon([[0,0],[1+1.4/65536,0],[0,1]]);",
+                      FlatInZ);
+}
+
+TEST(Polygons, PolygonPathsStarsAndMirrorsAsOpenScad) {
+  // polygon() with a hole given as a second path, and a self-intersecting pentagram (even-odd
+  // leaves its centre out).
+  const Paths2 holed = {{{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {{2, 2}, {2, 5}, {5, 5}, {5, 2}}};
+  const Polygons2 h = SanitizePaths(holed, FillRule::kEvenOdd);
+  EXPECT_DOUBLE_EQ(Area(h), 91);
+  Compare2D(h,
+            "polygon(points=[[0,0],[10,0],[10,10],[0,10],[2,2],[2,5],[5,5],[5,2]],"
+            " paths=[[0,1,2,3],[4,5,6,7]]);");
+  std::vector<Vec2> star;
+  for (int i = 0; i < 5; ++i)
+    star.emplace_back(10 * std::cos(M_PI / 2 + i * 4 * M_PI / 5),
+                      10 * std::sin(M_PI / 2 + i * 4 * M_PI / 5));
+  // Even-odd leaves the five points (the star less its inner pentagon), non-zero the star.
+  const double ri = 10 * std::cos(2 * M_PI / 5) / std::cos(M_PI / 5);
+  const double starArea = 5 * 10 * ri * std::sin(M_PI / 5);
+  const double pentagon = 2.5 * ri * ri * std::sin(2 * M_PI / 5);
+  const Polygons2 st = SanitizePaths({star}, FillRule::kEvenOdd);
+  EXPECT_NEAR(Area(st), starArea - pentagon, 1e-3);
+  const Polygons2 nz = SanitizePaths({star}, FillRule::kNonZero);
+  EXPECT_EQ(nz.paths.size(), 1u);
+  EXPECT_NEAR(Area(nz), starArea, 1e-3);
+  std::string pts;
+  for (const Vec2& v : star)
+    pts += (pts.empty() ? "[" : ",[") + Fmt(v.x()) + "," + Fmt(v.y()) + "]";
+  // The points as printed are what openscad reads: rebuild from them so both see the same.
+  std::vector<Vec2> printed;
+  for (const Vec2& v : star) printed.emplace_back(std::stod(Fmt(v.x())), std::stod(Fmt(v.y())));
+  Compare2D(SanitizePaths({printed}, FillRule::kEvenOdd), "polygon([" + pts + "]);");
+  // A mirror is sanitized again.
+  const Polygons2 d = CombinePolygons(PolygonOp::kDifference, {Sq(0, 0, 4), Sq(1, 1, 1)});
+  Mat2 mx;
+  mx << -1, 0, 0, 1;
+  const Polygons2 mir =
+      TransformPolygons(TransformPolygons(d, Mat2::Identity(), Vec2(0.3, 0.2)), mx, Vec2::Zero());
+  int pos = 0;
+  for (const auto& path : mir.paths) pos += SignedAreaOf(path) > 0;
+  EXPECT_EQ(pos, 1);
+  EXPECT_DOUBLE_EQ(std::abs(Area(mir) - 15), 0);
+  Compare2D(mir,
+            "mirror([1,0]) translate([0.3,0.2]) difference() { square(4);"
+            " translate([1,1]) square(1); }");
+  Mat2 flat;
+  flat << 1, 0, 0, 0;
+  EXPECT_TRUE(TransformPolygons(d, flat, Vec2::Zero()).paths.empty());
+}
+
+TEST(Polygons, OffsetOfACircleAtDefaultResolution) {
+  // circle(5, $fn=20) as OpenSCAD builds it (no Clipper), grown by r = 2 with the default
+  // $fa/$fs: fragments(2) = 7.
+  std::vector<Vec2> c;
+  for (int i = 0; i < 20; ++i)
+    c.emplace_back(5 * OpenScadCosDegrees(360.0 * i / 20), 5 * OpenScadSinDegrees(360.0 * i / 20));
+  const Polygons2 circle{{c}};
+  const Polygons2 r = OffsetPolygons(circle, OffsetJoin::kRound, 2, kDefault);
+  Compare2D(r, "offset(r=2) circle(5, $fn=20);");
+  Compare2D(OffsetPolygons(circle, OffsetJoin::kMiter, -1.5, kDefault),
+            "offset(delta=-1.5) circle(5, $fn=20);");
+}
+
 // ---- linear_extrude ---------------------------------------------------------------------------
 
 TEST(LinearExtrude, PrismFrustumAndApexVolumes) {
@@ -550,6 +625,20 @@ TEST(RotateExtrude, PartialTurnsAndTheNegativeSide) {
                       InAxialPlane);
 }
 
+TEST(RotateExtrude, DefaultResolutionTorus) {
+  // translate([5, 0]) circle(2): 7 fragments; the turn: fragments(7) = 22.
+  std::vector<Vec2> c;
+  for (int i = 0; i < 7; ++i)
+    c.emplace_back(2 * OpenScadCosDegrees(360.0 * i / 7), 2 * OpenScadSinDegrees(360.0 * i / 7));
+  const Polygons2 p = TransformPolygons(Polygons2{{c}}, Mat2::Identity(), Vec2(5, 0));
+  const PolyMesh m = OpenScadRotateExtrudeMesh(p, 360, kDefault);
+  ExpectSolid(m);
+  EXPECT_EQ(m.vertices.size(), 7u * 22);
+  EXPECT_NEAR(Volume(m), 22 * std::sin(2 * M_PI / 22) * 5 * 3.5 * 4 * std::sin(2 * M_PI / 7), 1e-9);
+  CompareWithOpenScad(m, "rotate_extrude() translate([5,0]) circle(2);",
+                      [](const Vec3&, const Vec3&, const Vec3&) { return false; });
+}
+
 TEST(Caps, ManyHolesAndNestedIslands) {
   // A 10x10 plate with nine holes, one of them holding an island: the cap triangulation must
   // cover exactly the region (volume = area * height) and keep the mesh closed.
@@ -570,6 +659,17 @@ TEST(Caps, ManyHolesAndNestedIslands) {
                                OffsetPolygons(Sq(-1, -1, 2), OffsetJoin::kRound, 0.5, fn30)});
   const PolyMesh t = OpenScadLinearExtrudeMesh(r, 5, false, 0, 45, Vec2(1, 1), fn30);
   ExpectSolid(t);
+  // A large ring with many holes (a text-sized cap): closed, exact volume, and quick.
+  std::vector<Vec2> big;
+  for (int i = 0; i < 2000; ++i)
+    big.emplace_back(50 * std::cos(2 * M_PI * i / 2000), 50 * std::sin(2 * M_PI * i / 2000));
+  std::vector<Polygons2> parts = {SanitizePaths({big}, FillRule::kEvenOdd)};
+  for (int i = -3; i <= 3; ++i)
+    for (int j = -3; j <= 3; ++j) parts.push_back(Sq(i * 10 - 2, j * 10 - 2, 4));
+  const Polygons2 sieve = CombinePolygons(PolygonOp::kDifference, parts);
+  const PolyMesh sm = OpenScadLinearExtrudeMesh(sieve, 1, false, 0, 0, Vec2(1, 1), kDefault);
+  ExpectSolid(sm);
+  EXPECT_NEAR(Volume(sm), Area(sieve), 1e-9 * Area(sieve));
 }
 
 }  // namespace

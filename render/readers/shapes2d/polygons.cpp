@@ -173,42 +173,50 @@ bool PointInTriangle(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& p)
   return Cross(b - a, p - a) >= 0 && Cross(c - b, p - b) >= 0 && Cross(a - c, p - c) >= 0;
 }
 
-// Ear clipping of a counter-clockwise, weakly simple ring; triangles counter-clockwise.
+// Ear clipping of a counter-clockwise, weakly simple ring; triangles counter-clockwise. It
+// walks on from each ear it cuts, so a ring of n vertices takes about n^2 steps.
 void EarClip(std::vector<CapVertex> ring, std::vector<std::array<uint32_t, 3>>& out) {
   auto emit = [&](const CapVertex& a, const CapVertex& b, const CapVertex& c) {
     if (a.id != b.id && b.id != c.id && a.id != c.id) out.push_back({a.id, b.id, c.id});
   };
+  auto cut = [&](size_t i) {
+    const size_t n = ring.size();
+    emit(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
+    ring.erase(ring.begin() + static_cast<ptrdiff_t>(i));
+  };
+  // Pass 0 takes strictly convex ears with no other vertex in them; pass 1, after a whole
+  // round without one, flat vertices (collinear or spikes); after that the most convex vertex
+  // goes, so clipping always ends.
+  size_t i = 0, misses = 0;
+  int pass = 0;
   while (ring.size() > 3) {
     const size_t n = ring.size();
-    size_t ear = SIZE_MAX;
-    // Pass 0: strictly convex ears with no other vertex in them; pass 1: flat ones (collinear
-    // or spike vertices); pass 2: the most convex vertex, so clipping always ends.
-    for (int pass = 0; pass < 2 && ear == SIZE_MAX; ++pass) {
-      for (size_t i = 0; i < n && ear == SIZE_MAX; ++i) {
-        const Vec2 &a = ring[(i + n - 1) % n].p, &b = ring[i].p, &c = ring[(i + 1) % n].p;
-        const double cr = Cross(b - a, c - b);
-        if (pass == 0 ? !(cr > 0) : cr != 0) continue;
-        bool empty = true;
-        if (pass == 0) {
-          for (size_t k = 0; k < n && empty; ++k) {
-            const Vec2& p = ring[k].p;
-            if (p == a || p == b || p == c) continue;
-            if (PointInTriangle(a, b, c, p)) empty = false;
-          }
-        }
-        if (empty) ear = i;
-      }
+    i %= n;
+    const Vec2 &a = ring[(i + n - 1) % n].p, &b = ring[i].p, &c = ring[(i + 1) % n].p;
+    const double cr = Cross(b - a, c - b);
+    bool ear = pass == 0 ? cr > 0 : cr == 0;
+    for (size_t k = 0; ear && pass == 0 && k < n; ++k) {
+      const Vec2& p = ring[k].p;
+      if (p != a && p != b && p != c && PointInTriangle(a, b, c, p)) ear = false;
     }
-    if (ear == SIZE_MAX) {
-      double bestCr = -kInf;
-      for (size_t i = 0; i < n; ++i) {
-        const Vec2 &a = ring[(i + n - 1) % n].p, &b = ring[i].p, &c = ring[(i + 1) % n].p;
-        const double cr = Cross(b - a, c - b);
-        if (cr > bestCr) bestCr = cr, ear = i;
-      }
+    if (ear) {
+      cut(i);
+      i = i == 0 ? 0 : i - 1;  // the previous vertex may have become an ear
+      misses = 0, pass = 0;
+      continue;
     }
-    emit(ring[(ear + n - 1) % n], ring[ear], ring[(ear + 1) % n]);
-    ring.erase(ring.begin() + static_cast<ptrdiff_t>(ear));
+    ++i;
+    if (++misses < n) continue;
+    misses = 0;
+    if (++pass < 2) continue;
+    size_t best = 0;
+    double bestCr = -kInf;
+    for (size_t k = 0; k < n; ++k) {
+      const double ck = Cross(ring[k].p - ring[(k + n - 1) % n].p, ring[(k + 1) % n].p - ring[k].p);
+      if (ck > bestCr) bestCr = ck, best = k;
+    }
+    cut(best);
+    pass = 0;
   }
   if (ring.size() == 3) emit(ring[0], ring[1], ring[2]);
 }
@@ -380,12 +388,13 @@ Bounds2 Polygons2::Bounds() const {
   return b;
 }
 
-Polygons2 SanitizePaths(const Paths2& paths, FillRule rule) {
+namespace {
+
+// OpenSCAD's ClipperUtils::sanitize: a union of the paths under `rule`. `reorient` turns every
+// path counter-clockwise first, as OpenSCAD does for a polygon not yet sanitized.
+Polygons2 Union(const Paths2& paths, FillRule rule, bool reorient) {
   ClipperLib::Paths in = ToPaths(paths);
-  // OpenSCAD turns every path of an unsanitized polygon counter-clockwise before its even-odd
-  // union (orientation does not change an even-odd fill); the winding rules need the paths as
-  // given.
-  if (rule == FillRule::kEvenOdd)
+  if (reorient)
     for (auto& p : in)
       if (!ClipperLib::Orientation(p)) std::reverse(p.begin(), p.end());
   ClipperLib::Clipper c;
@@ -393,6 +402,13 @@ Polygons2 SanitizePaths(const Paths2& paths, FillRule rule) {
   ClipperLib::PolyTree tree;
   c.Execute(ClipperLib::ctUnion, tree, FillOf(rule), FillOf(rule));
   return FromTree(tree);
+}
+
+}  // namespace
+
+Polygons2 SanitizePaths(const Paths2& paths, FillRule rule) {
+  // Orientation does not change an even-odd fill; the winding rules need the paths as given.
+  return Union(paths, rule, rule == FillRule::kEvenOdd);
 }
 
 Polygons2 CombinePolygons(PolygonOp op, const std::vector<Polygons2>& operands) {
@@ -450,16 +466,20 @@ Polygons2 OffsetPolygons(const Polygons2& in, OffsetJoin join, double amount,
 
 Polygons2 TransformPolygons(const Polygons2& in, const Mat2& a, const Vec2& b) {
   Polygons2 out;
-  const bool mirror = a.determinant() < 0;
+  const double det = a.determinant();
+  // OpenSCAD empties a 2-D object under a singular map (with a warning, the caller's).
+  if (det == 0 || !std::isfinite(det)) return out;
   for (const auto& p : in.paths) {
     std::vector<Vec2> q;
     q.reserve(p.size());
     for (const Vec2& v : p)
       q.emplace_back(a(0, 0) * v.x() + a(0, 1) * v.y() + b.x(),
                      a(1, 0) * v.x() + a(1, 1) * v.y() + b.y());
-    if (mirror) std::reverse(q.begin(), q.end());
     out.paths.push_back(std::move(q));
   }
+  // A mirror turns the windings round: OpenSCAD sanitizes such a set again (keeping the
+  // orientations, even-odd), which gives outlines counter-clockwise again, on its grid.
+  if (det < 0) return Union(out.paths, FillRule::kEvenOdd, false);
   return out;
 }
 

@@ -46,8 +46,9 @@ enum class OffsetJoin { kRound, kMiter, kChamfer };
 Polygons2 OffsetPolygons(const Polygons2& in, OffsetJoin join, double amount,
                          const OpenScadResolution& res, double arcTolerance = 0);
 
-// The mapped set (2-D affine: p -> a p + b); a mirror reverses the paths so outlines stay
-// counter-clockwise.
+// The mapped set (2-D affine: p -> a p + b). Under a mirror (det a < 0) the set is sanitized
+// again through Clipper, as OpenSCAD does, so outlines stay counter-clockwise; a singular map
+// gives the empty set (OpenSCAD removes the object with a warning, which is the caller's).
 Polygons2 TransformPolygons(const Polygons2& in, const Mat2& a, const Vec2& b);
 
 // linear_extrude and rotate_extrude exactly as OpenSCAD 2021 builds them (slices, twist, scale,
