@@ -639,6 +639,24 @@ TEST(RotateExtrude, DefaultResolutionTorus) {
                       [](const Vec3&, const Vec3&, const Vec3&) { return false; });
 }
 
+TEST(RotateExtrude, AProfileTouchingTheAxis) {
+  // A right triangle on the axis sweeps a cone: its axis vertices repeat on every ring, and
+  // the zero-area triangles there keep the mesh closed (openscad drops them from its STL).
+  OpenScadResolution fn8;
+  fn8.fn = 8;
+  const Polygons2 tri = SanitizePaths({{{0, 0}, {2, 0}, {0, 3}}}, FillRule::kEvenOdd);
+  const PolyMesh m = OpenScadRotateExtrudeMesh(tri, 360, fn8);
+  ExpectSolid(m);
+  // An octagon-based cone: base area 2 r^2 sqrt(2), height 3.
+  EXPECT_NEAR(Volume(m), 2 * 4 * std::sqrt(2.0) * 3 / 3, 1e-9);
+  CompareWithOpenScad(m, "rotate_extrude($fn=8) polygon([[0,0],[2,0],[0,3]]);",
+                      [](const Vec3&, const Vec3&, const Vec3&) { return false; });
+  const PolyMesh half = OpenScadRotateExtrudeMesh(tri, 180, fn8);
+  ExpectSolid(half);
+  CompareWithOpenScad(half, "rotate_extrude(angle=180, $fn=8) polygon([[0,0],[2,0],[0,3]]);",
+                      InAxialPlane);
+}
+
 TEST(Caps, ManyHolesAndNestedIslands) {
   // A 10x10 plate with nine holes, one of them holding an island: the cap triangulation must
   // cover exactly the region (volume = area * height) and keep the mesh closed.
@@ -667,6 +685,19 @@ TEST(Caps, ManyHolesAndNestedIslands) {
   for (int i = -3; i <= 3; ++i)
     for (int j = -3; j <= 3; ++j) parts.push_back(Sq(i * 10 - 2, j * 10 - 2, 4));
   const Polygons2 sieve = CombinePolygons(PolygonOp::kDifference, parts);
+  // Slices without twist or scale are still slices (openscad: 8 walls per slice here).
+  const PolyMesh four =
+      OpenScadLinearExtrudeMesh(Sq(0, 0, 5), 10, true, 4, 0, Vec2(1, 1), kDefault);
+  ExpectSolid(four);
+  EXPECT_EQ(four.triangles.size(), 4u * 8 + 4);
+  CompareWithOpenScad(four, "linear_extrude(height=10, slices=4, center=true) square(5);", FlatInZ);
+  // A lone clockwise path (not sanitized) still gives a closed, outward solid.
+  std::vector<Vec2> cw = Square(0, 0, 3);
+  std::reverse(cw.begin(), cw.end());
+  const PolyMesh lone =
+      OpenScadLinearExtrudeMesh(Polygons2{{cw}}, 2, false, 0, 0, Vec2(1, 1), kDefault);
+  ExpectSolid(lone);
+  EXPECT_NEAR(Volume(lone), 18, 1e-12);
   const PolyMesh sm = OpenScadLinearExtrudeMesh(sieve, 1, false, 0, 0, Vec2(1, 1), kDefault);
   ExpectSolid(sm);
   EXPECT_NEAR(Volume(sm), Area(sieve), 1e-9 * Area(sieve));

@@ -233,6 +233,7 @@ std::vector<std::array<uint32_t, 3>> TriangulateCap(const Polygons2& poly,
     (area[k] >= 0 ? outlines : holes).push_back(k);
   }
   std::vector<std::vector<size_t>> holesOf(np);
+  std::vector<size_t> lone;  // clockwise paths with no outline (an unsanitized input)
   for (size_t h : holes) {
     size_t owner = SIZE_MAX;
     double ownerArea = kInf;
@@ -246,7 +247,10 @@ std::vector<std::array<uint32_t, 3>> TriangulateCap(const Polygons2& poly,
       for (size_t o : outlines)
         if (owner == SIZE_MAX || area[o] > area[owner]) owner = o;
     }
-    if (owner != SIZE_MAX) holesOf[owner].push_back(h);
+    if (owner != SIZE_MAX)
+      holesOf[owner].push_back(h);
+    else
+      lone.push_back(h);
   }
   auto ringOf = [&](size_t k) {
     std::vector<CapVertex> r;
@@ -272,6 +276,15 @@ std::vector<std::array<uint32_t, 3>> TriangulateCap(const Polygons2& poly,
       BridgeHole(ring, hole, pending);
     }
     EarClip(std::move(ring), tris);
+  }
+  // A clockwise path alone is clipped as the region it winds round, its triangles reversed
+  // back to clockwise, so that the cap still closes the walls it bounds.
+  for (size_t h : lone) {
+    std::vector<CapVertex> ring = ringOf(h);
+    std::reverse(ring.begin(), ring.end());
+    const size_t first = tris.size();
+    EarClip(std::move(ring), tris);
+    for (size_t t = first; t < tris.size(); ++t) std::swap(tris[t][1], tris[t][2]);
   }
   return tris;
 }
