@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 #include <string>
@@ -701,6 +702,58 @@ TEST(Caps, ManyHolesAndNestedIslands) {
   const PolyMesh sm = OpenScadLinearExtrudeMesh(sieve, 1, false, 0, 0, Vec2(1, 1), kDefault);
   ExpectSolid(sm);
   EXPECT_NEAR(Volume(sm), Area(sieve), 1e-9 * Area(sieve));
+}
+
+TEST(Caps, RandomRegionsCloseWithTheirArea) {
+  // Unions and differences of random squares and polygonal discs on a coarse grid, so that
+  // outlines and holes touch at vertices and along edges: every cap must cover the region
+  // exactly (volume = area * height) and the mesh stay closed.
+  std::mt19937 rng(12345);
+  std::uniform_int_distribution<int> cell(0, 12), size(1, 5), sides(3, 9);
+  // Fixed touching cases first: squares meeting at a corner, a hole touching the outline at
+  // a vertex, two holes meeting at a corner.
+  const Polygons2 touchingHole = SanitizePaths({{{0, 2}, {2, 1}, {2, 3}}}, FillRule::kEvenOdd);
+  const std::vector<Polygons2> fixed = {
+      CombinePolygons(PolygonOp::kUnion, {Sq(0, 0, 2), Sq(2, 2, 2)}),
+      CombinePolygons(PolygonOp::kDifference, {Sq(0, 0, 4), touchingHole}),
+      CombinePolygons(PolygonOp::kDifference, {Sq(0, 0, 6), Sq(1, 1, 2), Sq(3, 3, 2)})};
+  for (const Polygons2& region : fixed) {
+    const PolyMesh m = OpenScadLinearExtrudeMesh(region, 2, false, 0, 0, Vec2(1, 1), kDefault);
+    ExpectSolid(m);
+    EXPECT_NEAR(Volume(m), 2 * Area(region), 1e-9 * Area(region));
+  }
+  int withHoles = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<Polygons2> parts;
+    for (int k = 0; k < 8; ++k) {
+      const double x = cell(rng), y = cell(rng), r = size(rng);
+      if (k % 2) {
+        parts.push_back(Sq(x, y, r));
+      } else {
+        std::vector<Vec2> disc;
+        const int n = sides(rng);
+        for (int i = 0; i < n; ++i)
+          disc.emplace_back(x + r * std::cos(2 * M_PI * i / n), y + r * std::sin(2 * M_PI * i / n));
+        parts.push_back(SanitizePaths({disc}, FillRule::kEvenOdd));
+      }
+    }
+    Polygons2 region = CombinePolygons(PolygonOp::kUnion, {parts[0], parts[1], parts[2], parts[3]});
+    region = CombinePolygons(PolygonOp::kDifference, {region, parts[4], parts[5]});
+    region = CombinePolygons(PolygonOp::kUnion, {region, parts[6]});
+    region = CombinePolygons(PolygonOp::kDifference, {region, parts[7]});
+    if (region.paths.empty()) continue;
+    for (const auto& path : region.paths)
+      if (SignedAreaOf(path) < 0) {
+        ++withHoles;
+        break;
+      }
+    const PolyMesh m = OpenScadLinearExtrudeMesh(region, 2, false, 0, 0, Vec2(1, 1), kDefault);
+    ExpectSolid(m);
+    EXPECT_NEAR(Volume(m), 2 * Area(region), 1e-9 * Area(region)) << "trial " << trial;
+    const PolyMesh t = OpenScadLinearExtrudeMesh(region, 2, false, 3, 40, Vec2(0.7, 0.7), kDefault);
+    ExpectSolid(t);
+  }
+  EXPECT_GT(withHoles, 20);  // 50 of the 300 with this seed
 }
 
 }  // namespace
