@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
-#include <unordered_set>
 #include <utility>
 
 namespace csgrt {
@@ -289,35 +288,48 @@ std::vector<std::array<uint32_t, 3>> TriangulateCap(const Polygons2& poly,
   return tris;
 }
 
-uint64_t EdgeKey(uint32_t a, uint32_t b) { return (uint64_t{a} << 32) | b; }
-
-// Appends a cap oriented against the walls: a cap edge on the boundary must run opposite to
-// the walls' use of it.
-void AddCap(PolyMesh& m, std::vector<std::array<uint32_t, 3>> cap,
-            const std::unordered_set<uint64_t>& wallEdges) {
-  bool flip = false;
-  for (const auto& t : cap) {
-    bool found = false;
-    for (int e = 0; e < 3 && !found; ++e) {
-      const uint32_t a = t[e], b = t[(e + 1) % 3];
-      if (wallEdges.count(EdgeKey(a, b)))
-        flip = true, found = true;
-      else if (wallEdges.count(EdgeKey(b, a)))
-        found = true;
+// Which way a directed edge a -> b is used among triangles [first, last): +1 forward, -1
+// backward, 0 not at all.
+int EdgeUse(const PolyMesh& m, size_t first, size_t last, uint32_t a, uint32_t b) {
+  for (size_t t = first; t < last; ++t)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t u = m.triangles[t][e], v = m.triangles[t][(e + 1) % 3];
+      if (u == a && v == b) return 1;
+      if (u == b && v == a) return -1;
     }
-    if (found) break;
-  }
-  for (auto& t : cap) {
-    if (flip) std::swap(t[1], t[2]);
-    m.triangles.push_back(t);
-  }
+  return 0;
 }
 
-std::unordered_set<uint64_t> EdgesOf(const PolyMesh& m) {
-  std::unordered_set<uint64_t> s;
-  for (const auto& t : m.triangles)
-    for (int e = 0; e < 3; ++e) s.insert(EdgeKey(t[e], t[(e + 1) % 3]));
-  return s;
+// Appends a cap (triangles of the profile, counter-clockwise in its plane) on the ring whose
+// path 0 starts with vertices a, b, oriented against the walls [0, walls): a boundary edge
+// runs the other way round in the cap than in the walls.
+void AddCap(PolyMesh& m, const std::vector<std::array<uint32_t, 3>>& cap, size_t walls, uint32_t a,
+            uint32_t b) {
+  const size_t first = m.triangles.size();
+  m.triangles.insert(m.triangles.end(), cap.begin(), cap.end());
+  const int inCap = EdgeUse(m, first, m.triangles.size(), a, b);
+  if (inCap != 0 && inCap == EdgeUse(m, 0, walls, a, b))
+    for (size_t t = first; t < m.triangles.size(); ++t)
+      std::swap(m.triangles[t][1], m.triangles[t][2]);
+}
+
+// The cap triangles of ring `from` moved to ring `to` (same paths, same vertex order).
+std::vector<std::array<uint32_t, 3>> MoveCap(std::vector<std::array<uint32_t, 3>> cap,
+                                             const std::vector<std::vector<uint32_t>>& from,
+                                             const std::vector<std::vector<uint32_t>>& to) {
+  uint32_t lo = UINT32_MAX, hi = 0;
+  for (const auto& p : from)
+    for (uint32_t v : p) lo = std::min(lo, v), hi = std::max(hi, v);
+  std::vector<uint32_t> map(hi >= lo ? hi - lo + 1 : 0, 0);
+  for (size_t p = 0; p < from.size(); ++p)
+    for (size_t i = 0; i < from[p].size(); ++i) map[from[p][i] - lo] = to[p][i];
+  std::vector<std::array<uint32_t, 3>> out;
+  out.reserve(cap.size());
+  for (auto& t : cap) {
+    const std::array<uint32_t, 3> u{map[t[0] - lo], map[t[1] - lo], map[t[2] - lo]};
+    if (u[0] != u[1] && u[1] != u[2] && u[0] != u[2]) out.push_back(u);
+  }
+  return out;
 }
 
 // Reverses every triangle when the mesh encloses negative volume, so it faces outward.
@@ -472,7 +484,7 @@ Polygons2 OffsetPolygons(const Polygons2& in, OffsetJoin join, double amount,
   co.Execute(tree, amount * kClipperScale);
   // OpenSCAD's cleaning drops every vertex within 0.001 of its neighbours' chord, which would
   // undo a finer requested deviation: an override cleans at a tenth of it instead.
-  return FromTree(tree, arcTolerance > 0
+  return FromTree(tree, join == OffsetJoin::kRound && arcTolerance > 0
                             ? std::min(kCleaningDistance, 0.1 * arcTolerance * kClipperScale)
                             : kCleaningDistance);
 }
@@ -581,9 +593,11 @@ PolyMesh OpenScadLinearExtrudeMesh(const Polygons2& profile, double height, bool
       }
     }
   }
-  const auto walls = EdgesOf(m);
-  AddCap(m, TriangulateCap(profile, ids[0]), walls);
-  if (!apex) AddCap(m, TriangulateCap(profile, ids[s]), walls);
+  // One triangulation serves both caps: the top ring repeats the bottom's paths.
+  const size_t walls = m.triangles.size();
+  const auto cap = TriangulateCap(profile, ids[0]);
+  AddCap(m, cap, walls, ids[0][0][0], ids[0][0][1]);
+  if (!apex) AddCap(m, MoveCap(cap, ids[0], ids[s]), walls, ids[s][0][0], ids[s][0][1]);
   OrientOutward(m);
   return m;
 }
@@ -628,9 +642,11 @@ PolyMesh OpenScadRotateExtrudeMesh(const Polygons2& profile, double angleDegrees
     }
   }
   if (!full) {
-    const auto walls = EdgesOf(m);
-    AddCap(m, TriangulateCap(profile, ids[0]), walls);
-    AddCap(m, TriangulateCap(profile, ids[fragments]), walls);
+    const size_t walls = m.triangles.size();
+    const auto cap = TriangulateCap(profile, ids[0]);
+    AddCap(m, cap, walls, ids[0][0][0], ids[0][0][1]);
+    AddCap(m, MoveCap(cap, ids[0], ids[fragments]), walls, ids[fragments][0][0],
+           ids[fragments][0][1]);
   }
   OrientOutward(m);
   return m;
