@@ -33,7 +33,10 @@ struct Polygons2 {
 Polygons2 SanitizePaths(const Paths2& paths, FillRule rule);
 
 enum class PolygonOp { kUnion, kDifference, kIntersection };
-// OpenSCAD's 2-D union, difference (first minus the rest) and intersection of sanitized sets.
+// OpenSCAD's 2-D union, difference (first minus the rest) and intersection of sanitized sets
+// (Clipper, non-zero fill, at the same grid and cleaning). A single operand comes back as it is
+// (OpenSCAD copies a lone child); empty operands act as empty sets (an intersection with one
+// is empty, as openscad's own output shows).
 Polygons2 CombinePolygons(PolygonOp op, const std::vector<Polygons2>& operands);
 
 // offset(r = ...) (kRound, arcs divided as OpenSCAD divides them from $fn/$fa/$fs) or
@@ -56,7 +59,10 @@ Polygons2 TransformPolygons(const Polygons2& in, const Mat2& a, const Vec2& b);
 // outside). `slices` <= 0 means "not given" (OpenSCAD 2021's own choice: from twist, scale and
 // $fn/$fa/$fs through the profile's largest radius and the height; openscad treats a given
 // slices < 1 the same way).
-// Inputs are validated by the caller (height > 0 and finite; angle in (0, 360]).
+// Inputs are validated by the caller (height > 0 and finite; angle in (0, 360]); a negative
+// scale component counts as 0 (OpenSCAD clamps it), and an empty profile gives an empty mesh.
+// Wall quads are split as openscad splits them (its STL's triangles are reproduced); the
+// planar caps are triangulated here (openscad uses libtess2), on the profile's own vertices.
 PolyMesh OpenScadLinearExtrudeMesh(const Polygons2& profile, double height, bool center, int slices,
                                    double twistDegrees, const Vec2& scale,
                                    const OpenScadResolution& res);
