@@ -618,6 +618,13 @@ TEST(RotateExtrude, PartialTurnsAndTheNegativeSide) {
                       InAxialPlane);
   // A ring with a hole: the caps bridge it.
   const Polygons2 holed = CombinePolygons(PolygonOp::kDifference, {Sq(2, -2, 4), Sq(3, -1, 2)});
+  const PolyMesh full = OpenScadRotateExtrudeMesh(holed, 360, fn7);
+  ExpectSolid(full);
+  EXPECT_NEAR(Volume(full), 7 * std::sin(2 * M_PI / 7) * (16 * 4 - 4 * 4), 1e-9);
+  CompareWithOpenScad(full,
+                      "rotate_extrude($fn=7) difference() {"
+                      " translate([2,-2]) square(4); translate([3,-1]) square(2); }",
+                      [](const Vec3&, const Vec3&, const Vec3&) { return false; });
   const PolyMesh hm = OpenScadRotateExtrudeMesh(holed, 270, fn7);
   ExpectSolid(hm);
   CompareWithOpenScad(hm,
