@@ -49,6 +49,13 @@ void AddSceneOptions(CLI::App* command, SceneOptions* options) {
                    "no facets to choose (csgrt warns)")
       ->check(CLI::IsMember({"exact", "openscad"}))
       ->capture_default_str();
+  command
+      ->add_option("--polygon-fn", options->polygonFn,
+                   "OpenSCAD inputs with --facets=exact: a circle, sphere, cylinder or "
+                   "rotate_extrude whose $fn is from 1 to N keeps OpenSCAD's polygon "
+                   "(cylinder($fn = 6) is a hexagonal prism); 0 makes every curve exact")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
   command->add_option("--limit", options->limits,
                       "Change an input limit, NAME=VALUE (repeatable): " + SceneLimitNames());
   command->add_flag("--werror", options->werror,
@@ -60,6 +67,7 @@ LoadOptions ToLoadOptions(const SceneOptions& options) {
   LoadOptions load;
   load.format = options.format;
   load.facets = options.facets;
+  load.polygonFn = options.polygonFn;
   for (const std::string& a : options.limits) SetSceneLimit(a, &load.limits);
   return load;
 }
@@ -73,6 +81,13 @@ int WarnAboutUnreadSceneOptions(const SceneOptions& options, const Scene& scene,
                  "csgrt: <command line>: warning: --facets=%s applies to OpenSCAD scenes (.csg, "
                  ".scad) only; %s (%s) is read with its exact shapes\n",
                  options.facets.c_str(), scene.path.c_str(), scene.format.c_str());
+    ++warnings;
+  }
+  if (options.polygonFn != LoadOptions{}.polygonFn && scene.format != "openscad") {
+    std::fprintf(err,
+                 "csgrt: <command line>: warning: --polygon-fn applies to OpenSCAD scenes (.csg, "
+                 ".scad) only; %s (%s) has no $fn\n",
+                 scene.path.c_str(), scene.format.c_str());
     ++warnings;
   }
   return warnings;

@@ -1,4 +1,5 @@
 // The options of every subcommand that reads a scene (render, spans, check): --format, --facets,
+// --polygon-fn,
 // --limit NAME=VALUE and --werror, registered by one function and turned into the readers'
 // LoadOptions by another, so the commands cannot drift apart. E.g. `csgrt render big.json -o
 // big.png --limit maxNodes=1e7`.
@@ -17,20 +18,21 @@ namespace csgrt {
 struct SceneOptions {
   std::string format = "auto";
   std::string facets = "exact";
-  std::vector<std::string> limits;  // NAME=VALUE, in the order given
-  bool werror = false;              // every warning is an error
+  int polygonFn = LoadOptions{}.polygonFn;  // --polygon-fn
+  std::vector<std::string> limits;          // NAME=VALUE, in the order given
+  bool werror = false;                      // every warning is an error
 };
 
-// Registers --format, --facets, --limit and --werror on a subcommand, writing into *options (which
-// must outlive the parse).
+// Registers --format, --facets, --polygon-fn, --limit and --werror on a subcommand, writing into
+// *options (which must outlive the parse).
 void AddSceneOptions(CLI::App* command, SceneOptions* options);
 
 // The readers' options. Throws InputError("<command line>", ...) for a bad --limit.
 LoadOptions ToLoadOptions(const SceneOptions& options);
 
 // Says once on err, as a `<command line>: warning:`, when an option was given that the scene's
-// reader does not read (today --facets=openscad on a scene that is not OpenSCAD), so nothing
-// given is dropped without a word. Returns how many warnings it printed.
+// reader does not read (today --facets=openscad or --polygon-fn on a scene that is not OpenSCAD),
+// so nothing given is dropped without a word. Returns how many warnings it printed.
 int WarnAboutUnreadSceneOptions(const SceneOptions& options, const Scene& scene, std::FILE* err);
 
 // What every command does once the scene is loaded (LoadScene has printed its warnings): the

@@ -36,7 +36,7 @@ struct OpenScadOptions {
   // In the exact mode, a circle, sphere, cylinder or rotate_extrude with an explicit $fn from 1
   // to this keeps OpenSCAD's polygon (a $fn = 6 cylinder is a hexagonal prism); 0: every curve
   // is exact.
-  int polygonMaxFn = 12;
+  int polygonMaxFn = kDefaultPolygonFn;
 };
 
 // Parses .csg text; `path` names it in error messages (FILE:LINE:COL) and in scene.path.

@@ -231,6 +231,13 @@ std::string FindOpenScad() {
 
 Scene LoadOpenScadScadFile(const std::string& path, OpenScadFacets facets,
                            const SceneLimits& limits, std::FILE* echo) {
+  OpenScadOptions options;
+  options.facets = facets;
+  return LoadOpenScadScadFile(path, options, limits, echo);
+}
+
+Scene LoadOpenScadScadFile(const std::string& path, const OpenScadOptions& options,
+                           const SceneLimits& limits, std::FILE* echo) {
   const std::string openscad = FindOpenScad();
   if (openscad.empty())
     throw InputError(path, 0, 0,
@@ -285,7 +292,7 @@ Scene LoadOpenScadScadFile(const std::string& path, OpenScadFacets facets,
   const std::string text = ReadAll(csg.path());
   CheckLimit(text.size(), limits.maxFileBytes, "maxFileBytes", SourceLoc{path},
              "the converted .csg is too large");
-  Scene scene = ReadOpenScadCsg(text, path + " (as .csg)", facets, limits);
+  Scene scene = ReadOpenScadCsg(text, path + " (as .csg)", options, limits);
   scene.path = path;
   // openscad's warnings come first: they are about the model's text, which it read first.
   scene.warnings.insert(scene.warnings.begin(), said.warnings.begin(), said.warnings.end());

@@ -39,6 +39,8 @@ OpenScadMessages ParseOpenScadMessages(const std::string& log, const std::string
 // status 0), at that ERROR's file and line with the calls of its TRACE lines, after its warnings
 // went to `echo`; or for anything the .csg reader rejects (named "model.scad (as .csg)":LINE:COL,
 // the line of the converted tree).
+Scene LoadOpenScadScadFile(const std::string& path, const OpenScadOptions& options,
+                           const SceneLimits& limits = {}, std::FILE* echo = nullptr);
 Scene LoadOpenScadScadFile(const std::string& path, OpenScadFacets facets = OpenScadFacets::kExact,
                            const SceneLimits& limits = {}, std::FILE* echo = nullptr);
 

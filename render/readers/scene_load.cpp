@@ -84,14 +84,15 @@ Scene ReadScene(const std::string& path, const LoadOptions& options) {
   if (format == "json") return ReadJsonScene(text, path, options);
   // Other readers add their formats here.
   if (format == "csg" || format == "scad") {
-    OpenScadFacets facets;
+    OpenScadOptions scad;
     try {
-      facets = ParseOpenScadFacets(options.facets);
+      scad.facets = ParseOpenScadFacets(options.facets);
     } catch (const std::invalid_argument& e) {
       throw InputError(path, 0, 0, e.what());
     }
-    if (format == "csg") return ReadOpenScadCsg(text, path, facets, options.limits);
-    return LoadOpenScadScadFile(path, facets, options.limits,
+    scad.polygonMaxFn = options.polygonFn;
+    if (format == "csg") return ReadOpenScadCsg(text, path, scad, options.limits);
+    return LoadOpenScadScadFile(path, scad, options.limits,
                                 options.printWarnings ? stderr : nullptr);
   }
   if (format == "mit6837") return ReadMit6837Scene(text, path, options.limits);

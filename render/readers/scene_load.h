@@ -17,6 +17,9 @@
 
 namespace csgrt {
 
+// OpenSCAD users write cylinder($fn = 6) for a hexagon: an explicit $fn up to this is a polygon.
+inline constexpr int kDefaultPolygonFn = 12;
+
 struct LoadOptions {
   // "auto" (by extension, then by content) or a reader's name: "json".
   std::string format = "auto";
@@ -24,6 +27,9 @@ struct LoadOptions {
   // Reader-specific options go below, one member (or struct) per reader.
   // OpenSCAD (.csg, .scad): "exact" quadrics or "openscad" (tessellated as OpenSCAD 2021 does).
   std::string facets = "exact";
+  // With "exact": a circle, sphere, cylinder or rotate_extrude whose explicit $fn is from 1 to
+  // this keeps OpenSCAD's polygon (0: every curve exact).
+  int polygonFn = kDefaultPolygonFn;
   // What was read but is not rendered (Scene::warnings) goes to stderr as FILE:LINE:COL: warning:
   // ..., once per file and field, and so do openscad's ECHO lines for a .scad model; false
   // leaves the warnings to the caller and drops the ECHO lines.

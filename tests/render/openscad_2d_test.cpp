@@ -371,7 +371,8 @@ TEST_F(OpenScad2DFaceted, TwoDBooleansPolygonsAndOffsets) {
   Compare(
       "linear_extrude(2) polygon([[0, 0], [6, 0], [6, 6], [0, 6], [2, 2], [4, 2], [4, 4], "
       "[2, 4]], paths = [[0, 1, 2, 3], [4, 5, 6, 7]]);");
-  Compare("linear_extrude(2) polygon([[0, 0], [4, 4], [4, 0], [0, 4]]);");  // self-crossing
+  // (A self-crossing bow tie is compared in polygons_test.cpp against openscad's SVG: its STL
+  // has two triangles meeting at one point, which is not a closed solid to compare spans with.)
   Compare("linear_extrude(2) offset(r = 1, $fn = 8) square(4);");
   Compare("linear_extrude(2) offset(delta = 1) polygon([[0, 0], [5, 0], [2, 4]]);");
   Compare("linear_extrude(2) offset(delta = 1, chamfer = true) square(4);");

@@ -728,11 +728,18 @@ TEST(RenderCommand, EveryFlagChangesTheImageOrSaysWhyNot) {
   EXPECT_EQ(render((d / "json_named.csg").string(), {"--format", "json"}), base);
   EXPECT_EQ(render(scene, {"--format", "mit6837"}), "");
   // --facets: round or faceted for OpenSCAD; a JSON scene has no facets to choose, and says so.
-  const std::string round = render((d / "ball.csg").string(), {"--imgsize=32,32"});
+  // A $fn = 6 ball is OpenSCAD's polygon in both modes unless --polygon-fn says otherwise.
+  const std::string round =
+      render((d / "ball.csg").string(), {"--imgsize=32,32", "--polygon-fn=5"});
   const std::string faceted =
       render((d / "ball.csg").string(), {"--imgsize=32,32", "--facets=openscad"});
   EXPECT_FALSE(round.empty());
   EXPECT_NE(faceted, round);
+  EXPECT_EQ(render((d / "ball.csg").string(), {"--imgsize=32,32"}), faceted);
+  Captured polygonFn;
+  EXPECT_EQ(render(scene, {"--polygon-fn=3"}, &polygonFn), base);
+  EXPECT_EQ(Count(polygonFn.err, "warning: --polygon-fn applies to OpenSCAD scenes"), 1u)
+      << polygonFn.err;
   Captured facets;
   EXPECT_EQ(render(scene, {"--facets=openscad"}, &facets), base);
   EXPECT_EQ(Count(facets.err, "warning: --facets=openscad applies to OpenSCAD scenes"), 1u)

@@ -265,12 +265,15 @@ TEST_F(SpansCommand, SharedSceneOptions) {
   // --facets: OpenSCAD's hexagonal ball ($fn = 6) is thinner along x than the round one...
   std::ofstream(dir_ / "ball.csg") << "sphere($fn = 6, $fa = 12, $fs = 2, r = 1);\n";
   const std::string ball = "'" + (dir_ / "ball.csg").string() + "'";
-  const RunResult round = Run(ball, "0 0.5 -5 0 0 1\n");
+  // (round: --polygon-fn below its $fn; by default a $fn = 6 ball keeps OpenSCAD's polygon)
+  const RunResult round = Run(ball + " --polygon-fn=0", "0 0.5 -5 0 0 1\n");
   const RunResult faceted = Run(ball + " --facets=openscad", "0 0.5 -5 0 0 1\n");
+  const RunResult deliberate = Run(ball, "0 0.5 -5 0 0 1\n");
   EXPECT_EQ(round.status, 0) << round.err;
   EXPECT_EQ(faceted.status, 0) << faceted.err;
   EXPECT_EQ(round.err + faceted.err, "");
   EXPECT_NE(faceted.out, round.out);
+  EXPECT_EQ(deliberate.out, faceted.out);
   // ...while a JSON scene has no facets to choose: the same answers, and a warning saying so.
   const RunResult json =
       Run(Data("box_minus_sphere.json") + " --facets=openscad", "0 0 -5 0 0 1\n");
