@@ -807,18 +807,20 @@ class Builder {
     const SourceLoc where = Origin(line, col);
     const bool faceted = facets_ == OpenScadFacets::kOpenScad;
     const bool exactWalls = twist == 0 || scale.x() == scale.y();
-    if (!faceted && exactWalls)
+    if (!faceted && exactWalls) {
+      const Profile2D exact = ExactProfile(profile);
+      if (exact.Bounds().Empty()) return nullptr;  // e.g. an intersection of disjoint parts
       return builder_.Primitive(where, [&] {
-        return std::make_shared<LinearExtrude>(ExactProfile(profile), height, center, scale, twist);
+        return std::make_shared<LinearExtrude>(exact, height, center, scale, twist);
       });
+    }
     if (!faceted)
       builder_.NotRendered(where, "linear_extrude twist with unequal scale",
                            "its walls are not exact: drawn with OpenSCAD's slices");
+    const Bounds2 leaves = LeafBounds(profile);
     const Polygons2 polygons =
         faceted ? OpenScadPolygons(profile)
-                : FlattenedPolygons(
-                      profile,
-                      ExactDeviation((LeafBounds(profile).hi - LeafBounds(profile).lo).maxCoeff()));
+                : FlattenedPolygons(profile, ExactDeviation((leaves.hi - leaves.lo).maxCoeff()));
     if (polygons.paths.empty()) return nullptr;
     // Slices OpenSCAD would choose are bounded by the fragments of the profile's extent.
     const Bounds2 b = polygons.Bounds();
@@ -842,9 +844,12 @@ class Builder {
     Shape2Ptr profile = Profile(s);
     if (!profile || angle == 0) return nullptr;  // OpenSCAD: nothing
     const OpenScadResolution res = a.Resolution();
-    if (facets_ == OpenScadFacets::kExact && !DeliberatePolygon(a))
-      return builder_.Primitive(
-          Origin(s), [&] { return std::make_shared<RotateExtrude>(ExactProfile(profile), angle); });
+    if (facets_ == OpenScadFacets::kExact && !DeliberatePolygon(a)) {
+      const Profile2D exact = ExactProfile(profile);
+      if (exact.Bounds().Empty()) return nullptr;
+      return builder_.Primitive(Origin(s),
+                                [&] { return std::make_shared<RotateExtrude>(exact, angle); });
+    }
     const Polygons2 polygons = OpenScadPolygons(profile);
     if (polygons.paths.empty()) return nullptr;
     const Bounds2 b = polygons.Bounds();

@@ -301,12 +301,16 @@ TEST(OpenScad2D, WarningsForWhatOpenScadDrops) {
 }
 
 TEST(OpenScad2D, EmptyAsOpenScadMakesIt) {
-  for (const char* empty : {"linear_extrude(height = 0) square(1);",
-                            "rotate_extrude(angle = 0) translate([1, 0]) "
-                            "square(1);",
-                            "linear_extrude(1) square(-1);", "linear_extrude(1) circle(0);",
-                            "linear_extrude(1) difference() { circle(0); square(1); }",
-                            "linear_extrude(1) intersection() { square(1); circle(0); }"})
+  for (const char* empty :
+       {"linear_extrude(height = 0) square(1);",
+        "rotate_extrude(angle = 0) translate([1, 0]) "
+        "square(1);",
+        "linear_extrude(1) square(-1);", "linear_extrude(1) circle(0);",
+        "linear_extrude(1) difference() { circle(0); square(1); }",
+        "linear_extrude(1) intersection() { square(1); circle(0); }",
+        "linear_extrude(1) intersection() { square(1); translate([5, 0]) square(1); }",
+        "rotate_extrude() intersection() { translate([1, 0]) square(1); translate([5, 0]) "
+        "square(1); }"})
     EXPECT_FALSE(Csg(empty).root) << empty;
 }
 
