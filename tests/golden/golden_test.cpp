@@ -60,8 +60,7 @@ std::vector<GoldenCase> Cases() {
       // Helicoidal walls (twist with scale) found by root isolation, and a revolved profile.
       {"openscad-twisted-vase", [] { return FromExample("openscad/twisted_vase.csg"); }, 0.005},
       // Text through fontconfig, HarfBuzz and FreeType, engraved in a cube and standing on it.
-      {"openscad-lettered-block", [] { return FromExample("openscad/lettered_block.csg"); },
-       0.005},
+      {"openscad-lettered-block", [] { return FromExample("openscad/lettered_block.csg"); }, 0.005},
   };
   for (const SceneEntry& s : scenes)
     for (RenderMode m : modes)

@@ -888,13 +888,15 @@ TEST(CheckCommand, HonoursTheSharedSceneOptions) {
   EXPECT_GT(std::stod(column(exactRow, "deviation")), 0);
   EXPECT_EQ(std::stod(column(facetedRow, "deviation")), 0);
   // The check's own flags. --seed draws other rays (other errors against the analytic ball).
-  const Captured seeded = check((d / "ball.csg").string(), "seed2.csv", {"--seed", "2", "--polygon-fn=0"});
+  const Captured seeded =
+      check((d / "ball.csg").string(), "seed2.csv", {"--seed", "2", "--polygon-fn=0"});
   ASSERT_EQ(seeded.status, 0) << seeded.err;
   const std::string seededRow = csvRow("seed2.csv", "csgrt-polyhedral");
   EXPECT_NE(column(seededRow, "mean_symdiff_vs_analytic"),
             column(exactRow, "mean_symdiff_vs_analytic"));
   // --levels (added to the 0 above): level 1 is a finer icosphere.
-  const Captured level1 = check((d / "ball.csg").string(), "level1.csv", {"--levels", "1", "--polygon-fn=0"});
+  const Captured level1 =
+      check((d / "ball.csg").string(), "level1.csv", {"--levels", "1", "--polygon-fn=0"});
   ASSERT_EQ(level1.status, 0) << level1.err;
   EXPECT_EQ(column(csvRow("level1.csv", "csgrt-polyhedral,1"), "facets"), "80");
   EXPECT_EQ(csvRow("exact.csv", "csgrt-polyhedral,1"), "");
