@@ -64,7 +64,8 @@ Transform Transform::Rotate(const Vec3& axis, double degrees) {
   const double turns = degrees / 90.0;
   Mat3 r;
   if (turns == std::round(turns)) {
-    const int q = ((static_cast<long long>(std::round(turns)) % 4) + 4) % 4;
+    // fmod is exact, and keeps a huge number of turns (1e100 degrees) out of an integer cast.
+    const int q = (static_cast<int>(std::fmod(turns, 4.0)) + 4) % 4;
     const double c = q == 0 ? 1 : q == 2 ? -1 : 0;
     const double s = q == 1 ? 1 : q == 3 ? -1 : 0;
     const Vec3 a = axis.normalized();
