@@ -38,6 +38,7 @@ run_one() {
   cp -n tests/fuzz/corpus/"$h"/* "$dir/corpus/" 2>/dev/null || true
   # -rss_limit_mb and -timeout turn "eats memory" and "hangs" into findings, like crashes.
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp" \
     "$build/tests/fuzz/csgrt_fuzz_$h" "$dir/corpus" -max_total_time="$seconds" -rss_limit_mb=2048 \
     -timeout=10 -max_len=8192 -print_final_stats=1 -artifact_prefix="$dir/crashes/" \
     >"$dir/log.txt" 2>&1 || true
