@@ -87,6 +87,13 @@ int32_t TreeCompiler::AddLeaf(const Operand& o, bool solidParent) {
   leaf.worldFromObject = o.worldFromNode;
   leaf.objectFromWorld = o.worldFromNode.Inverse();
   leaf.identity = o.worldFromNode.IsIdentity();
+  if (!leaf.identity) {
+    // The ray's product rounds each component within gamma(3) of |M| |o| + |c|; the matrix
+    // itself, a product of a few rounded factors, is taken to be within gamma(16) of the exact
+    // transform, and an inverse that is not the exact one adds its measured residual.
+    const Mat4 res = leaf.objectFromWorld.Matrix() * o.worldFromNode.Matrix() - Mat4::Identity();
+    leaf.rayGamma = Gamma(19) + res.topRows<3>().cwiseAbs().maxCoeff();
+  }
   leaf.material = o.forcedMaterial != kNoMaterial ? o.forcedMaterial : o.material;
   leaf.worldBounds = o.worldFromNode.Apply(p.Bounds());
   leaf.origin = n.origin;

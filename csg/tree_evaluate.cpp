@@ -1,3 +1,4 @@
+#include <cmath>
 #include <utility>
 
 #include "csg/tree.h"
@@ -112,10 +113,28 @@ void CsgTree::EvalLeaf(uint32_t leaf, const Ray& r, TRange range, SpanList& out,
                        EvalScratch& s) const {
   const CompiledLeaf& l = leaves_[leaf];
   ++s.counters.primitiveTests;
-  if (l.identity)
+  if (l.identity) {
     l.primitive->Spans(r, range, leaf, out);
-  else
-    l.primitive->Spans(l.objectFromWorld.Apply(r), range, leaf, out);
+    return;
+  }
+  const Ray ro = l.objectFromWorld.Apply(r);
+  l.primitive->Spans(ro, range, leaf, out);
+  if (out.empty()) return;
+  // The object-space ray is off the exact one by up to eo (origin) and ed (direction) per
+  // component; an end with sensitivity S moves by at most S (eo + |t| ed).
+  const Mat4& m = l.objectFromWorld.Matrix();
+  const Mat3 am = m.topLeftCorner<3, 3>().cwiseAbs();
+  const double eo =
+      l.rayGamma * (am * r.o.cwiseAbs() + m.topRightCorner<3, 1>().cwiseAbs()).maxCoeff();
+  const double ed = l.rayGamma * (am * r.d.cwiseAbs()).maxCoeff();
+  auto grow = [&](Boundary& b) {
+    if (b.err == 0) return;  // no claim: stays exact as before
+    b.err = ErrBound(b.err + SensitivityValue(b.sensitivity) * (eo + std::abs(b.t) * ed));
+  };
+  for (Span& sp : out) {
+    grow(sp.in);
+    grow(sp.out);
+  }
 }
 
 void CsgTree::Eval(int32_t node, const Ray& r, TRange range, SpanList& out, EvalScratch& s,

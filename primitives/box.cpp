@@ -41,7 +41,17 @@ void Box::Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) const 
     }
   }
   if (!(tIn < tOut)) return;  // miss, or a ray through an edge or vertex only
-  Span s{Boundary{tIn, leaf, fIn}, Boundary{tOut, leaf, fOut}};
+  // Error bounds: t = (b - o_i) / d_i is within gamma(2) |t|; it moves by 1 / |d_i| per unit
+  // of origin (and |t| / |d_i| per unit of direction) error.
+  auto end = [&](double t, uint32_t face) {
+    return Boundary{t,
+                    leaf,
+                    face,
+                    false,
+                    SensitivityBits(1 / std::abs(r.d[face / 2])),
+                    ErrBound(Gamma(2) * std::abs(t))};
+  };
+  Span s{end(tIn, fIn), end(tOut, fOut)};
   if (s.in.t < range.min) s.in = Boundary{range.min};
   if (s.out.t > range.max) s.out = Boundary{range.max};
   out.Append(s);

@@ -89,6 +89,7 @@ void Cone::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) con
   const double bh = s.x() * d.x() + s.y() * d.y() - k * d.z() * rho;  // b / 2
   const double c = s.x() * s.x() + s.y() * s.y() - rho * rho;
   Boundary sideIn{-kInf}, sideOut{kInf};
+  double sqrtDisc = 0;  // |grad f . d| / 2 at a side crossing (0: no bound, err stays 0)
   if (a == 0 && bh == 0) {
     // Parallel to the axis of a cylinder (or to a generator, through nothing): f is constant.
     if (!(c < 0)) return;
@@ -98,7 +99,8 @@ void Cone::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) con
     if (disc > 0) {
       // Stable quadratic: q has no cancellation; roots q/a and c/q (a == 0 gives an infinite
       // root and the linear one, which is what the half-line cases below need).
-      const double q = -(bh + std::copysign(std::sqrt(disc), bh));
+      sqrtDisc = std::sqrt(disc);
+      const double q = -(bh + std::copysign(sqrtDisc, bh));
       u0 = q / a;
       u1 = c / q;
       if (u0 > u1) std::swap(u0, u1);
@@ -123,6 +125,34 @@ void Cone::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) con
   // Inside both; at an equal t (the rim) the cap is taken.
   Span span{sideIn.t > slabIn.t ? sideIn : slabIn, sideOut.t < slabOut.t ? sideOut : slabOut};
   if (!(span.in.t < span.out.t)) return;
+  // Error bounds, first order. Every quantity rounded (the local origin, the shifted origin,
+  // the coefficients) is of the size P = |o| + |p0| + |t d| + h + r (max norms), so the computed
+  // t is the exact one for an origin off by gamma(8) P (cap: the rotation and the quotient) or
+  // gamma(16) P (side: with the shift, the coefficients, disc, sqrt and q), plus a few
+  // roundings of |t|. An origin shift moves a cap's t by at most S = sqrt(3) / |d_z| (the
+  // rotation's rows are unit vectors) and the side's by S = |F^T grad f|_1 / |grad f . d| <=
+  // 3 rho sqrt(1 + k^2) / sqrt(disc), rho the radius at the crossing.
+  {
+    const double P0 =
+        ray.o.cwiseAbs().maxCoeff() + p0_.cwiseAbs().maxCoeff() + height_ + std::max(r0_, r1_);
+    const double dm = ray.d.cwiseAbs().maxCoeff();
+    auto bound = [&](Boundary& b) {
+      if (!b.IsSurface()) return;
+      const double at = std::abs(b.t), P = P0 + at * dm;
+      if (b.face != kSide) {
+        const double S = 1.8 / std::abs(d.z());
+        b.sensitivity = SensitivityBits(S);
+        b.err = ErrBound(Gamma(3) * at + S * Gamma(8) * P);
+      } else if (sqrtDisc > 0) {
+        const double rhoHit = std::abs(rho + k * (b.t - shift) * d.z());
+        const double S = 3.1 * rhoHit * std::sqrt(1 + k * k) / sqrtDisc;
+        b.sensitivity = SensitivityBits(S);
+        b.err = ErrBound(Gamma(4) * at + S * Gamma(16) * P);
+      }
+    };
+    bound(span.in);
+    bound(span.out);
+  }
   if (span.in.t < range.min) span.in = Boundary{range.min};
   if (span.out.t > range.max) span.out = Boundary{range.max};
   out.Append(span);

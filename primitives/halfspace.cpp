@@ -36,10 +36,20 @@ void HalfSpace::Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) 
   Span s{Boundary{-kInf}, Boundary{kInf}};
   if (nd == 0) {
     if (!(gap > 0)) return;  // outside, or lying in the plane
-  } else if (nd > 0) {
-    s.out = Boundary{gap / nd, leaf, 0};  // leaving through the plane
   } else {
-    s.in = Boundary{gap / nd, leaf, 0};  // entering through the plane
+    // Error bound: gap within gamma(4) (|offset| + |n| |o|), nd within gamma(3) |n| |d|, the
+    // quotient one more rounding; t moves by |n|_1 / |nd| per unit of origin error.
+    const double t = gap / nd;
+    const double n1 = normal_.cwiseAbs().sum();
+    const double e = (Gamma(4) * (std::abs(offset_) + n1 * r.o.cwiseAbs().maxCoeff()) +
+                      Gamma(4) * std::abs(t) * n1 * r.d.cwiseAbs().maxCoeff()) /
+                         std::abs(nd) +
+                     Gamma(2) * std::abs(t);
+    const Boundary b{t, leaf, 0, false, SensitivityBits(n1 / std::abs(nd)), ErrBound(e)};
+    if (nd > 0)
+      s.out = b;  // leaving through the plane
+    else
+      s.in = b;  // entering through the plane
   }
   if (s.in.t < range.min) s.in = Boundary{range.min};
   if (s.out.t > range.max) s.out = Boundary{range.max};

@@ -61,7 +61,22 @@ void Sphere::Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) con
   out.clear();
   double t0, t1;
   if (!Roots(r, &t0, &t1)) return;
-  Span s{Boundary{t0, leaf, 0}, Boundary{t1, leaf, 0}};
+  // Error bounds, first order: the computed roots are the exact ones of a ray whose origin is
+  // off by at most gamma(10) P (P the size of every quantity the arithmetic rounds: |o|, |c|,
+  // |t d|, R; f = o - c, the foot l, disc, sqrt and q), plus gamma(4) |t| for the last quotient.
+  // An origin shift moves t by at most S = |p - c|_1 / |(p - c).d| <= sqrt(3) R / sqrt(disc)
+  // (max norm), and sqrt(disc) = a (t1 - t0) / 2.
+  const double a = r.d.squaredNorm();
+  const double S = 1.8 * radius_ / (0.5 * a * (t1 - t0));
+  const uint16_t sens = SensitivityBits(S);
+  const double p0 = r.o.cwiseAbs().maxCoeff() + center_.cwiseAbs().maxCoeff() + radius_;
+  const double dm = r.d.cwiseAbs().maxCoeff();
+  auto end = [&](double t) {
+    return Boundary{
+        t,     leaf, 0,
+        false, sens, ErrBound(Gamma(4) * std::abs(t) + S * Gamma(10) * (p0 + std::abs(t) * dm))};
+  };
+  Span s{end(t0), end(t1)};
   if (s.in.t < range.min) s.in = Boundary{range.min};
   if (s.out.t > range.max) s.out = Boundary{range.max};
   out.Append(s);

@@ -116,8 +116,17 @@ std::string SpanList::ToString() const {
 //                                    B       [=====]     ->    A - B = A, unchanged
 //
 // Zero-length results therefore never arise and no epsilon is used: the algebra is exact on the
-// floats it is given. (Slivers from *different* floats for the same surface, e.g. a sphere and an
-// equal sphere built another way, are the primitives' rounding, not a merge decision.)
+// floats it is given. Slivers from *different* floats for the same surface (a sphere and an
+// equal sphere built another way, a cylinder on a translated cylinder) are the primitives'
+// rounding; each end's error bound (Boundary::err) says how far that rounding can reach:
+//   - union: a gap between two result spans whose ends lie on different leaves within the sum
+//     of their bounds is fused (the exact solid may have none there);
+//   - intersection and difference: a result span whose ends lie on different leaves within the
+//     sum of their bounds is dropped (the exact solid may have none there).
+// Under complement a gap becomes a span and back, so De Morgan and A - B = A n not B keep
+// holding; the rule reads only the two ends, never which operand they came from. Where a span
+// narrower than the bounds lies inside such a gap the result can depend on the order of the
+// merges (fused first, it vanishes; merged first, its ends may not reach the other side).
 //
 // Which surface a result boundary carries when both operands change at the same t:
 //   - the operand whose change alone would flip the result, A preferred when either would;
@@ -127,8 +136,22 @@ std::string SpanList::ToString() const {
 // ------------------------------------------------------------------------------------------------
 namespace {
 
+// Closes a result span: a union fuses it with the previous one across a gap within rounding;
+// an intersection or a difference drops it when it is a sliver within rounding.
+inline void Close(const Boundary& in, const Boundary& outEnd, bool fuseGaps, SpanList& out) {
+  if (fuseGaps) {
+    if (!out.empty() && WithinRounding(out.back().out, in)) {
+      out.back().out = outEnd;
+      return;
+    }
+  } else if (WithinRounding(in, outEnd)) {
+    return;
+  }
+  out.push_back(Span{in, outEnd});
+}
+
 template <class Op>
-void Merge(const SpanList& a, const SpanList& b, bool flipB, Op op, SpanList& out) {
+void Merge(const SpanList& a, const SpanList& b, bool flipB, bool fuseGaps, Op op, SpanList& out) {
   out.clear();
   const size_t na = 2 * a.size(), nb = 2 * b.size();
   size_t ia = 0, ib = 0;
@@ -156,7 +179,7 @@ void Merge(const SpanList& a, const SpanList& b, bool flipB, Op op, SpanList& ou
       if (r)
         open = bd;
       else
-        out.push_back(Span{open, bd});
+        Close(open, bd, fuseGaps, out);
       inR = r;
     }
     if (changeA) ++ia;
@@ -178,7 +201,7 @@ void Union(const SpanList& a, const SpanList& b, SpanList& out) {
     return;
   }
   Merge(
-      a, b, false, [](bool x, bool y) { return x || y; }, out);
+      a, b, false, true, [](bool x, bool y) { return x || y; }, out);
 }
 
 void Intersection(const SpanList& a, const SpanList& b, SpanList& out) {
@@ -187,7 +210,7 @@ void Intersection(const SpanList& a, const SpanList& b, SpanList& out) {
     return;
   }
   Merge(
-      a, b, false, [](bool x, bool y) { return x && y; }, out);
+      a, b, false, false, [](bool x, bool y) { return x && y; }, out);
 }
 
 void Difference(const SpanList& a, const SpanList& b, SpanList& out) {
@@ -196,7 +219,7 @@ void Difference(const SpanList& a, const SpanList& b, SpanList& out) {
     return;
   }
   Merge(
-      a, b, true, [](bool x, bool y) { return x && !y; }, out);
+      a, b, true, false, [](bool x, bool y) { return x && !y; }, out);
 }
 
 void UnionAll(const SpanList* const* lists, size_t count, SpanList& out,
@@ -232,7 +255,7 @@ void UnionAll(const SpanList* const* lists, size_t count, SpanList& out,
     if (before == 0 && depth > 0)
       open = *firstIn;
     else if (before > 0 && depth == 0)
-      out.push_back(Span{open, *firstOut});
+      Close(open, *firstOut, true, out);
   }
 }
 

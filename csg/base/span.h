@@ -6,11 +6,19 @@
 //
 // The merges treat a list as the open set it bounds (regularized booleans): a point-sized overlap
 // vanishes, [a,b] U [b,c] = [a,c]. The tie policy is written once, in span.cpp.
+//
+// Each end also carries a bound on the rounding error of its t (Boundary::err), so that two
+// surfaces that coincide in exact arithmetic but were reached through different arithmetic
+// (a cylinder stacked on a translated one) meet: a union fuses a gap, and an intersection or a
+// difference drops a sliver, whose two ends lie on different leaves within the sum of their
+// bounds. With every err 0 the merges are exactly those on the floats given.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,9 +37,47 @@ struct Boundary {
   uint32_t leaf = kNoLeaf;  // which leaf of the CSG tree (index into the tree's leaf table)
   uint32_t face = 0;        // which face of that leaf's primitive (primitive-defined)
   bool flipped = false;     // toggled by Difference for the subtracted solid's surfaces
+  // How far t may move when the ray moves: |t' - t| <= S (|do|_inf + |t| |dd|_inf) to first
+  // order, S stored as the upper half of a float rounded up (SensitivityBits; 0: unknown).
+  // The tree reads it to grow err by the rounding of the ray's transform.
+  uint16_t sensitivity = 0;
+  // Bound on |t - t*|, t* the exact crossing of the leaf's exact surface along the exact ray
+  // (first order, pbrt-style gamma bounds; 0: no claim, the merges treat t as exact): set by
+  // the primitive for the ray it is given, then grown by the tree by S times the error of that
+  // ray (tree_evaluate.cpp). Both sit in padding: a Boundary costs no more memory.
+  float err = 0;
 
   bool IsSurface() const { return leaf != kNoLeaf; }
 };
+static_assert(sizeof(Boundary) == 24, "err and sensitivity must stay in Boundary's padding");
+
+// An error bound as a float rounded up (err is a bound: it must not shrink by the conversion).
+inline float ErrBound(double e) {
+  const float f = static_cast<float>(e);
+  return static_cast<double>(f) >= e ? f
+                                     : std::nextafter(f, std::numeric_limits<float>::infinity());
+}
+
+// A sensitivity S >= 0 as the upper 16 bits of a float (bfloat16), rounded up; and back.
+inline uint16_t SensitivityBits(double s) {
+  const float f = ErrBound(s);
+  uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  return static_cast<uint16_t>((bits >> 16) + ((bits & 0xffffu) != 0));
+}
+inline double SensitivityValue(uint16_t b) {
+  const uint32_t bits = static_cast<uint32_t>(b) << 16;
+  float f;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
+// Whether the gap or sliver between two ends a <= b is within their rounding: the ends lie on
+// different leaves (one surface's own spans are its own answer) and b - a <= a.err + b.err.
+inline bool WithinRounding(const Boundary& a, const Boundary& b) {
+  return a.leaf != b.leaf && a.leaf != kNoLeaf && b.leaf != kNoLeaf &&
+         b.t - a.t <= static_cast<double>(a.err) + static_cast<double>(b.err);
+}
 
 struct Span {
   Boundary in, out;  // in.t < out.t

@@ -1,5 +1,7 @@
 // Cylinders and cones: coincident caps (the POV-Ray pitfall), grazing rays, apex rays, A - A.
+#include <cmath>
 #include <memory>
+#include <random>
 
 #include "csg/stability/cases.h"
 #include "primitives/box.h"
@@ -165,6 +167,50 @@ void AddConeCases(std::vector<StabilityCase>& v) {
       "d=(0.093754034000994926,-0.47455256340900759,-0.87521999844066645) -> "
       "[3.0000000000000004, 3.0000000343549589]; primitives/cone.cpp now solves a cone with an "
       "apex around the apex");
+
+  // Stacked cylinders 1e6 from the origin: A built in place, B of the same radius built at the
+  // origin and translated onto A's top face. In exact arithmetic they share the face; in
+  // doubles the two caps' t differ by ulps of 1e6 on oblique rays.
+  struct Stacked {
+    Vec3 base = Vec3(1e6 + 0.3, 1e6 - 0.2, 1e6 + 0.1);
+    NodePtr A(double r) const { return P(std::make_shared<Cylinder>(base, Top(), r)); }
+    NodePtr B(double r) const {
+      return Transformed(P(std::make_shared<Cylinder>(Vec3::Zero(), Vec3(0, 0, 1), r)),
+                         Transform::Translate(Top()));
+    }
+    Vec3 Top() const { return base + Vec3(0, 0, 1); }
+    // Oblique rays through the shared face, within 0.9 of its radius.
+    std::vector<Ray> SeamRays(uint64_t seed) const {
+      std::mt19937_64 rng(seed);
+      std::uniform_real_distribution<double> u(-0.9 / std::sqrt(2.0), 0.9 / std::sqrt(2.0));
+      std::vector<Ray> rays;
+      while (rays.size() < 2000) {
+        const Vec3 d = RandomDirection(rng);
+        if (std::abs(d.z()) < 0.05) continue;
+        rays.push_back(Ray{Top() + Vec3(u(rng), u(rng), 0) - 4 * d, d});
+      }
+      return rays;
+    }
+  };
+  Add(v, "stacked_cylinders_far_1e6_union",
+      "rays wrong vs __float128 reference (one span where the solid is one)", [] {
+        const Stacked s;
+        const CsgTree tree(*MakeUnion(Nodes(s.A(1), s.B(1))));
+        const auto solid = ref::MakeCone(QVec(s.base), QVec(s.base + Vec3(0, 0, 2)), 1, 1);
+        std::vector<Ray> rays = s.SeamRays(55);
+        const std::vector<Ray> more = RaysThrough(tree.Bounds(), 1000, 56);
+        rays.insert(rays.end(), more.begin(), more.end());
+        return MismatchMeasurement(
+            CompareWithReference(tree, *solid, rays, TRange{0, kInf}, 1e6, kRoundings));
+      });
+  Add(v, "stacked_cylinders_far_1e6_cut", "rays with a span in T - A - B (expected none)", [] {
+    // T, one cylinder as tall as both, minus A and B, wider: a gap between A and B would leave
+    // a sliver of T (a speckle).
+    const Stacked s;
+    const CsgTree tree(*MakeDifference(Nodes(
+        P(std::make_shared<Cylinder>(s.base, s.base + Vec3(0, 0, 2), 1)), s.A(1.5), s.B(1.5))));
+    return ExpectEmpty(tree, s.SeamRays(57), TRange{0, kInf});
+  });
 }
 
 }  // namespace csgrt::stability

@@ -95,9 +95,9 @@ void AddCsgCases(std::vector<StabilityCase>& v) {
                            RaysThrough(Bounds3(c.array() - 3, c.array() + 3), 1000, 13),
                            TRange{0, kInf});
       },
-      "csgrt regularizes exactly on the floats it is given (no tolerance band, span.cpp): two "
-      "roundings of one sphere leave ulp-wide slivers",
-      true);
+      "was a known failure: two roundings of one sphere left ulp-wide slivers; each span end "
+      "now carries a bound on its rounding error (span.h) and the difference drops a sliver "
+      "whose ends lie on different leaves within their bounds");
 
   // Box minus a box that shares one, two or three of its faces.
   const Bounds3 unit(Vec3::Zero(), Vec3::Ones());
