@@ -48,6 +48,7 @@ void Box::Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) const 
                     leaf,
                     face,
                     false,
+                    false,
                     SensitivityBits(1 / std::abs(r.d[face / 2])),
                     ErrBound(Gamma(2) * std::abs(t))};
   };

@@ -45,7 +45,7 @@ void HalfSpace::Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) 
                       Gamma(4) * std::abs(t) * n1 * r.d.cwiseAbs().maxCoeff()) /
                          std::abs(nd) +
                      Gamma(2) * std::abs(t);
-    const Boundary b{t, leaf, 0, false, SensitivityBits(n1 / std::abs(nd)), ErrBound(e)};
+    const Boundary b{t, leaf, 0, false, false, SensitivityBits(n1 / std::abs(nd)), ErrBound(e)};
     if (nd > 0)
       s.out = b;  // leaving through the plane
     else

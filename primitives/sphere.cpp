@@ -72,9 +72,10 @@ void Sphere::Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) con
   const double p0 = r.o.cwiseAbs().maxCoeff() + center_.cwiseAbs().maxCoeff() + radius_;
   const double dm = r.d.cwiseAbs().maxCoeff();
   auto end = [&](double t) {
-    return Boundary{
-        t,     leaf, 0,
-        false, sens, ErrBound(Gamma(4) * std::abs(t) + S * Gamma(10) * (p0 + std::abs(t) * dm))};
+    Boundary e{t, leaf, 0};
+    e.sensitivity = sens;
+    e.err = ErrBound(Gamma(4) * std::abs(t) + S * Gamma(10) * (p0 + std::abs(t) * dm));
+    return e;
   };
   Span s{end(t0), end(t1)};
   if (s.in.t < range.min) s.in = Boundary{range.min};

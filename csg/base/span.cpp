@@ -176,6 +176,7 @@ void Merge(const SpanList& a, const SpanList& b, bool flipB, bool fuseGaps, Op o
         takeA = changeA;
       Boundary bd = takeA ? a.BoundaryAt(ia) : b.BoundaryAt(ib);
       if (!takeA && flipB) bd.flipped = !bd.flipped;
+      if (changeA && changeB) FoldTied(bd, takeA ? b.BoundaryAt(ib) : a.BoundaryAt(ia));
       if (r)
         open = bd;
       else
@@ -243,6 +244,7 @@ void UnionAll(const SpanList* const* lists, size_t count, SpanList& out,
     const size_t before = depth;
     const Boundary* firstIn = nullptr;
     const Boundary* firstOut = nullptr;
+    const size_t tied = i;
     for (; i < events.size() && events[i].t == t; ++i) {
       if (events[i].entering) {
         ++depth;
@@ -252,10 +254,18 @@ void UnionAll(const SpanList* const* lists, size_t count, SpanList& out,
         if (!firstOut) firstOut = &events[i].b;
       }
     }
-    if (before == 0 && depth > 0)
+    // The ends at one t fold into the one taken, as in Merge (there only the two operands'
+    // ends at t can be tied; here all the children's).
+    if (before == 0 && depth > 0) {
       open = *firstIn;
-    else if (before > 0 && depth == 0)
-      Close(open, *firstOut, true, out);
+      for (size_t k = tied; k < i; ++k)
+        if (&events[k].b != firstIn) FoldTied(open, events[k].b);
+    } else if (before > 0 && depth == 0) {
+      Boundary close = *firstOut;
+      for (size_t k = tied; k < i; ++k)
+        if (&events[k].b != firstOut) FoldTied(close, events[k].b);
+      Close(open, close, true, out);
+    }
   }
 }
 

@@ -37,6 +37,9 @@ struct Boundary {
   uint32_t leaf = kNoLeaf;  // which leaf of the CSG tree (index into the tree's leaf table)
   uint32_t face = 0;        // which face of that leaf's primitive (primitive-defined)
   bool flipped = false;     // toggled by Difference for the subtracted solid's surfaces
+  // A merge found another leaf's end at the same t (it took one, by its tie policy): for the
+  // rounding rule below the end stands for both, so the merges stay commutative.
+  bool coincident = false;
   // How far t may move when the ray moves: |t' - t| <= S (|do|_inf + |t| |dd|_inf) to first
   // order, S stored as the upper half of a float rounded up (SensitivityBits; 0: unknown).
   // The tree reads it to grow err by the rounding of the ray's transform.
@@ -58,6 +61,14 @@ inline float ErrBound(double e) {
                                      : std::nextafter(f, std::numeric_limits<float>::infinity());
 }
 
+// Folds end o, found at the same t as b, into b: the exact crossing is either one's, so b's
+// bounds become the larger of the two.
+inline void FoldTied(Boundary& b, const Boundary& o) {
+  if (o.err > b.err) b.err = o.err;
+  if (o.sensitivity > b.sensitivity) b.sensitivity = o.sensitivity;
+  if (o.leaf != b.leaf || o.coincident) b.coincident = true;
+}
+
 // A sensitivity S >= 0 as the upper 16 bits of a float (bfloat16), rounded up; and back.
 inline uint16_t SensitivityBits(double s) {
   const float f = ErrBound(s);
@@ -74,9 +85,10 @@ inline double SensitivityValue(uint16_t b) {
 
 // Whether the gap or sliver between two ends a <= b is within their rounding: the ends lie on
 // different leaves (one surface's own spans are its own answer) and b - a <= a.err + b.err.
+// An end that stands for ends of several leaves at one t (coincident) counts as different.
 inline bool WithinRounding(const Boundary& a, const Boundary& b) {
-  return a.leaf != b.leaf && a.leaf != kNoLeaf && b.leaf != kNoLeaf &&
-         b.t - a.t <= static_cast<double>(a.err) + static_cast<double>(b.err);
+  return (a.leaf != b.leaf || a.coincident || b.coincident) && a.leaf != kNoLeaf &&
+         b.leaf != kNoLeaf && b.t - a.t <= static_cast<double>(a.err) + static_cast<double>(b.err);
 }
 
 struct Span {

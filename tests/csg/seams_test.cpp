@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 
@@ -274,6 +275,108 @@ TEST(Seams, ErrorBoundsHoldAgainstLongDouble) {
     EXPECT_GT(checked, kRays);
     EXPECT_EQ(violations, 0) << c.Name() << ": " << first;
   }
+}
+
+// The merges' laws with the rounding rule, on random lists whose ends sit on a coarse grid
+// jittered by less than their error bounds (seams and slivers everywhere, ties common), over
+// several leaves. Lists compare by their boundaries' t.
+SpanList JitteredList(std::mt19937_64& rng, uint32_t firstLeaf) {
+  // Two leaves per list (a leaf belongs to one operand, as in a tree).
+  std::uniform_int_distribution<uint32_t> leaf(firstLeaf, firstLeaf + 1);
+  std::uniform_int_distribution<int> count(0, 4), step(1, 3), start(-6, 2), jit(-2, 2);
+  std::bernoulli_distribution exact(0.2);
+  SpanList l;
+  int t = start(rng);
+  const int n = count(rng);
+  auto end = [&](int g) {
+    const bool e = exact(rng);
+    return Boundary{g + (e ? 0 : 1e-9 * jit(rng)),
+                    static_cast<uint32_t>(leaf(rng)),
+                    0,
+                    false,
+                    false,
+                    0,
+                    e ? 0.0f : 2.5e-9f};
+  };
+  for (int i = 0; i < n; ++i) {
+    const int a = t, b = t + step(rng);
+    l.Append(end(a), end(b));
+    t = b + step(rng);
+  }
+  return l;
+}
+
+::testing::AssertionResult SameSet(const SpanList& a, const SpanList& b) {
+  bool same = a.size() == b.size();
+  for (size_t k = 0; same && k < 2 * a.size(); ++k) same = a.BoundaryAt(k).t == b.BoundaryAt(k).t;
+  if (same) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << a.ToString() << " vs " << b.ToString();
+}
+
+TEST(Seams, MergeLawsWithErrorBounds) {
+  std::mt19937_64 rng(47);
+  const TRange whole{-kInf, kInf};
+  SpanList x, y, t1, t2, ca, cb;
+  int fused = 0, assocUnion = 0, assocInter = 0, nary = 0;
+  const int n = 20000;
+  for (int it = 0; it < n; ++it) {
+    const SpanList a = JitteredList(rng, 1), b = JitteredList(rng, 3), c = JitteredList(rng, 5);
+    const std::string where = "iteration " + std::to_string(it);
+    Union(a, b, x);
+    Union(b, a, y);
+    ASSERT_TRUE(SameSet(x, y)) << "A u B; " << where;
+    Intersection(a, b, x);
+    Intersection(b, a, y);
+    ASSERT_TRUE(SameSet(x, y)) << "A n B; " << where;
+    Union(a, b, t1);
+    Union(t1, c, x);
+    Union(b, c, t2);
+    Union(a, t2, y);
+    if (!SameSet(x, y)) ++assocUnion;
+    Intersection(a, b, t1);
+    Intersection(t1, c, x);
+    Intersection(b, c, t2);
+    Intersection(a, t2, y);
+    if (!SameSet(x, y)) ++assocInter;
+    // De Morgan and A - B = A n not B hold exactly: complement turns gaps into spans.
+    Complement(a, whole, ca);
+    Complement(b, whole, cb);
+    Union(a, b, t1);
+    Complement(t1, whole, x);
+    Intersection(ca, cb, y);
+    ASSERT_TRUE(SameSet(x, y)) << "not(A u B); " << where;
+    Difference(a, b, x);
+    Intersection(a, cb, y);
+    ASSERT_TRUE(SameSet(x, y)) << "A - B; " << where;
+    // The n-ary union agrees with the pairwise one.
+    const SpanList* lists[] = {&a, &b, &c};
+    std::vector<UnionEvent> events;
+    UnionAll(lists, 3, x, events);
+    Union(a, b, t1);
+    Union(t1, c, y);
+    if (!SameSet(x, y)) ++nary;
+    Union(a, b, t1);
+    size_t exactCount = 0;  // the union without the rule: fewer spans means a seam was fused
+    {
+      SpanList ae = a, be = b;
+      for (SpanList* l : {&ae, &be})
+        for (Span& sp : *l) sp.in.err = sp.out.err = 0;
+      Union(ae, be, t2);
+      exactCount = t2.size();
+    }
+    if (t1.size() < exactCount) ++fused;
+  }
+  EXPECT_GT(fused, n / 20);  // the lists do exercise the rule
+  // Associativity (and the n-ary union against the pairwise one) can fail only where a span
+  // narrower than the bounds lies inside a seam (span.cpp); report how often that happens on
+  // these adversarial lists.
+  std::printf(
+      "seams fused in %d of %d unions; differs: (AuB)uC vs Au(BuC) %d, (AnB)nC vs An(BnC) %d, "
+      "UnionAll vs pairwise %d\n",
+      fused, n, assocUnion, assocInter, nary);
+  EXPECT_LE(nary, n / 100);
+  EXPECT_LE(assocUnion, n / 100);
+  EXPECT_LE(assocInter, n / 100);
 }
 
 }  // namespace
