@@ -131,21 +131,21 @@ void Cone::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList& out) con
   // gamma(16) P (side: with the shift, the coefficients, disc, sqrt and q), plus a few
   // roundings of |t|. An origin shift moves a cap's t by at most S = sqrt(3) / |d_z| (the
   // rotation's rows are unit vectors) and the side's by S = |F^T grad f|_1 / |grad f . d| <=
-  // 3 rho sqrt(1 + k^2) / sqrt(disc), rho the radius at the crossing.
+  // 3 rho (1 + |k|) / sqrt(disc), rho the radius at the crossing (|grad f| <= 2 rho (1 + |k|)).
   {
     const double P0 =
         ray.o.cwiseAbs().maxCoeff() + p0_.cwiseAbs().maxCoeff() + height_ + std::max(r0_, r1_);
     const double dm = ray.d.cwiseAbs().maxCoeff();
+    const double capS = 1.8 / std::abs(d.z()), sideS = 3.1 * (1 + std::abs(k)) / sqrtDisc;
     auto bound = [&](Boundary& b) {
       if (!b.IsSurface()) return;
       const double at = std::abs(b.t), P = P0 + at * dm;
       if (b.face != kSide) {
-        const double S = 1.8 / std::abs(d.z());
+        const double S = capS;
         b.sensitivity = SensitivityBits(S);
         b.err = ErrBound(Gamma(3) * at + S * Gamma(8) * P);
       } else if (sqrtDisc > 0) {
-        const double rhoHit = std::abs(rho + k * (b.t - shift) * d.z());
-        const double S = 3.1 * rhoHit * std::sqrt(1 + k * k) / sqrtDisc;
+        const double S = std::abs(rho + k * (b.t - shift) * d.z()) * sideS;
         b.sensitivity = SensitivityBits(S);
         b.err = ErrBound(Gamma(4) * at + S * Gamma(16) * P);
       }

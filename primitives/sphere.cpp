@@ -68,13 +68,15 @@ void Sphere::Spans(const Ray& r, TRange range, uint32_t leaf, SpanList& out) con
   // (max norm), and sqrt(disc) = a (t1 - t0) / 2.
   const double a = r.d.squaredNorm();
   const double S = 1.8 * radius_ / (0.5 * a * (t1 - t0));
-  const uint16_t sens = SensitivityBits(S);
   const double p0 = r.o.cwiseAbs().maxCoeff() + center_.cwiseAbs().maxCoeff() + radius_;
-  const double dm = r.d.cwiseAbs().maxCoeff();
+  // err = A + B |t|, raised by 2^-21 to cover its own two roundings and ErrBound's conversion.
+  const double A = S * Gamma(10) * p0 * (1 + 0x1p-21);
+  const double B = (Gamma(4) + S * Gamma(10) * r.d.cwiseAbs().maxCoeff()) * (1 + 0x1p-21);
+  const uint16_t sens = SensitivityBits(S);
   auto end = [&](double t) {
     Boundary e{t, leaf, 0};
     e.sensitivity = sens;
-    e.err = ErrBound(Gamma(4) * std::abs(t) + S * Gamma(10) * (p0 + std::abs(t) * dm));
+    e.err = static_cast<float>(A + B * std::abs(t));
     return e;
   };
   Span s{end(t0), end(t1)};

@@ -54,12 +54,9 @@ struct Boundary {
 };
 static_assert(sizeof(Boundary) == 24, "err and sensitivity must stay in Boundary's padding");
 
-// An error bound as a float rounded up (err is a bound: it must not shrink by the conversion).
-inline float ErrBound(double e) {
-  const float f = static_cast<float>(e);
-  return static_cast<double>(f) >= e ? f
-                                     : std::nextafter(f, std::numeric_limits<float>::infinity());
-}
+// An error bound as a float, never below e: raised by 2^-22 before the conversion, whose
+// rounding is at most 2^-24 relative (err is a bound: it must not shrink).
+inline float ErrBound(double e) { return static_cast<float>(e * (1 + 0x1p-22)); }
 
 // Folds end o, found at the same t as b, into b: the exact crossing is either one's, so b's
 // bounds become the larger of the two.
@@ -69,12 +66,14 @@ inline void FoldTied(Boundary& b, const Boundary& o) {
   if (o.leaf != b.leaf || o.coincident) b.coincident = true;
 }
 
-// A sensitivity S >= 0 as the upper 16 bits of a float (bfloat16), rounded up; and back.
+// A sensitivity S >= 0 as the upper 16 bits of a float (bfloat16), never below S: raised by
+// 2^-6 first, which covers the truncation to 7 mantissa bits (2^-7) and the float conversion
+// (2^-24); and back.
 inline uint16_t SensitivityBits(double s) {
-  const float f = ErrBound(s);
+  const float f = static_cast<float>(s * (1 + 0x1p-6));
   uint32_t bits;
   std::memcpy(&bits, &f, sizeof bits);
-  return static_cast<uint16_t>((bits >> 16) + ((bits & 0xffffu) != 0));
+  return static_cast<uint16_t>(bits >> 16);
 }
 inline double SensitivityValue(uint16_t b) {
   const uint32_t bits = static_cast<uint32_t>(b) << 16;
