@@ -23,9 +23,10 @@ struct CompiledLeaf {
   Transform worldFromObject;
   Transform objectFromWorld;
   bool identity = true;  // worldFromObject is the identity: no ray transform needed
-  // Relative rounding of the object-space ray, per unit of |M| |o| + |c| (origin) and |M| |d|
-  // (direction), M c = objectFromWorld: the span ends' error bounds grow by it.
-  double rayGamma = 0;
+  // Rounding of the object-space ray: per unit of |M| |o| + |c| (origin) and |M| |d|
+  // (direction), M c = objectFromWorld, plus rayAbs (origin, absolute): the span ends' error
+  // bounds grow by it.
+  double rayGamma = 0, rayAbs = 0;
   int material = kNoMaterial;
   Bounds3 worldBounds;
   SourceLoc origin;

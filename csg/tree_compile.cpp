@@ -90,9 +90,11 @@ int32_t TreeCompiler::AddLeaf(const Operand& o, bool solidParent) {
   if (!leaf.identity) {
     // The ray's product rounds each component within gamma(3) of |M| |o| + |c|; the matrix
     // itself, a product of a few rounded factors, is taken to be within gamma(16) of the exact
-    // transform, and an inverse that is not the exact one adds its measured residual.
+    // transform, and an inverse that is not the exact one adds its measured residual: the
+    // linear part's relative to |M|, the translation's as a length.
     const Mat4 res = leaf.objectFromWorld.Matrix() * o.worldFromNode.Matrix() - Mat4::Identity();
-    leaf.rayGamma = Gamma(19) + res.topRows<3>().cwiseAbs().maxCoeff();
+    leaf.rayGamma = Gamma(19) + res.topLeftCorner<3, 3>().cwiseAbs().maxCoeff();
+    leaf.rayAbs = res.topRightCorner<3, 1>().cwiseAbs().maxCoeff();
   }
   leaf.material = o.forcedMaterial != kNoMaterial ? o.forcedMaterial : o.material;
   leaf.worldBounds = o.worldFromNode.Apply(p.Bounds());

@@ -125,7 +125,8 @@ void CsgTree::EvalLeaf(uint32_t leaf, const Ray& r, TRange range, SpanList& out,
   const Mat4& m = l.objectFromWorld.Matrix();
   const Mat3 am = m.topLeftCorner<3, 3>().cwiseAbs();
   const double eo =
-      l.rayGamma * (am * r.o.cwiseAbs() + m.topRightCorner<3, 1>().cwiseAbs()).maxCoeff();
+      l.rayGamma * (am * r.o.cwiseAbs() + m.topRightCorner<3, 1>().cwiseAbs()).maxCoeff() +
+      l.rayAbs;
   const double ed = l.rayGamma * (am * r.d.cwiseAbs()).maxCoeff();
   auto grow = [&](Boundary& b) {
     if (b.err == 0) return;  // no claim: stays exact as before

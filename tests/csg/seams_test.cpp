@@ -35,6 +35,8 @@ struct Config {
 // of the model) does not exist there: that configuration is kept for the seams, not the gaps.
 const Config kConfigs[] = {{1e-6, 0}, {1, 0}, {1e6, 0}, {1e-6, 1e6}, {1, 1e6}, {1e6, 1e6}};
 
+const char* T(bool tilted) { return tilted ? " tilted" : ""; }
+
 bool GapRepresentable(const Config& c) { return c.offset == 0 || c.scale >= 1; }
 
 NodePtr P(std::shared_ptr<const Primitive> p) { return MakePrimitive(std::move(p)); }
@@ -59,19 +61,30 @@ Vec3 RandomInDisc(std::mt19937_64& rng, double x0, double y0, double radius, dou
 
 // The model: cylinder A from z = o to o + h built in place, cylinder B of the same radius built
 // at the origin and translated to o + h + gap: A and B share the face z = o + h when gap = 0.
+// With tilt, both are then rotated about the base (37 degrees about (1, 2, 3)): A by the
+// rotation alone, B by the rotation times its translation, so no two of their floats agree.
 struct Stack {
   Vec3 base;
   double r, h;
-  NodePtr A() const { return P(std::make_shared<Cone>(base, base + Vec3(0, 0, h), r, r)); }
+  Transform tilt;
+  NodePtr A() const {
+    return Transformed(P(std::make_shared<Cone>(base, base + Vec3(0, 0, h), r, r)), tilt);
+  }
   NodePtr B(double gap) const {
     return Transformed(P(std::make_shared<Cone>(Vec3::Zero(), Vec3(0, 0, h), r, r)),
-                       Transform::Translate(base + Vec3(0, 0, h + gap)));
+                       tilt * Transform::Translate(base + Vec3(0, 0, h + gap)));
   }
+  // A point given in the untilted model, where it is.
+  Vec3 At(const Vec3& p) const { return tilt.Point(p); }
 };
 
-Stack MakeStack(const Config& c) {
-  return Stack{Vec3(c.offset + 0.3 * c.scale, c.offset - 0.2 * c.scale, c.offset + 0.1 * c.scale),
-               c.scale, c.scale};
+Stack MakeStack(const Config& c, bool tilted) {
+  const Vec3 base(c.offset + 0.3 * c.scale, c.offset - 0.2 * c.scale, c.offset + 0.1 * c.scale);
+  const Transform tilt = tilted
+                             ? Transform::Translate(base) * Transform::Rotate(Vec3(1, 2, 3), 37) *
+                                   Transform::Translate(-base)
+                             : Transform();
+  return Stack{base, c.scale, c.scale, tilt};
 }
 
 size_t CountSpans(const CsgTree& tree, const Ray& r, SpanList& out, EvalScratch& s) {
@@ -80,109 +93,117 @@ size_t CountSpans(const CsgTree& tree, const Ray& r, SpanList& out, EvalScratch&
 }
 
 TEST(Seams, StackedCylindersUnionIsOneSpan) {
-  for (const Config& c : kConfigs) {
-    const Stack st = MakeStack(c);
-    const CsgTree tree(*MakeUnion(Nodes(st.A(), st.B(0))));
-    std::mt19937_64 rng(41);
-    EvalScratch s;
-    SpanList out;
-    int wrong = 0;
-    std::string first;
-    for (int i = 0; i < kRays; ++i) {
-      // Through the shared face (well inside the disc), obliquely: the seam's worst case.
-      const Vec3 p = RandomInDisc(rng, st.base.x(), st.base.y(), 0.9 * st.r, st.base.z() + st.h);
-      const Ray ray{p, RandomDirection(rng, 0.05)};
-      if (CountSpans(tree, ray, out, s) != 1) {
-        if (!wrong) first = out.ToString();
-        ++wrong;
+  for (const Config& c : kConfigs)
+    for (bool tilted : {false, true}) {
+      const Stack st = MakeStack(c, tilted);
+      const CsgTree tree(*MakeUnion(Nodes(st.A(), st.B(0))));
+      std::mt19937_64 rng(41);
+      EvalScratch s;
+      SpanList out;
+      int wrong = 0;
+      std::string first;
+      for (int i = 0; i < kRays; ++i) {
+        // Through the shared face (well inside the disc), obliquely: the seam's worst case.
+        const Vec3 p = RandomInDisc(rng, st.base.x(), st.base.y(), 0.9 * st.r, st.base.z() + st.h);
+        const Ray ray{st.At(p), st.tilt.Vector(RandomDirection(rng, 0.05))};
+        if (CountSpans(tree, ray, out, s) != 1) {
+          if (!wrong) first = out.ToString();
+          ++wrong;
+        }
       }
+      EXPECT_EQ(wrong, 0) << c.Name() << T(tilted) << ": " << first;
     }
-    EXPECT_EQ(wrong, 0) << c.Name() << ": " << first;
-  }
 }
 
 TEST(Seams, StackedConesUnionIsOneSpan) {
   // A frustum (R to R/2 over h) under a cone (R/2 to 0 over 0.8 h) built at the origin and
   // translated: steeper above, so their union is convex.
-  for (const Config& c : kConfigs) {
-    const Stack st = MakeStack(c);
-    const double R = st.r;
-    auto a = P(std::make_shared<Cone>(st.base, st.base + Vec3(0, 0, st.h), R, R / 2));
-    auto b = Transformed(P(std::make_shared<Cone>(Vec3::Zero(), Vec3(0, 0, 0.8 * st.h), R / 2, 0)),
-                         Transform::Translate(st.base + Vec3(0, 0, st.h)));
-    const CsgTree tree(*MakeUnion(Nodes(std::move(a), std::move(b))));
-    std::mt19937_64 rng(42);
-    EvalScratch s;
-    SpanList out;
-    int wrong = 0;
-    std::string first;
-    for (int i = 0; i < kRays; ++i) {
-      const Vec3 p = RandomInDisc(rng, st.base.x(), st.base.y(), 0.45 * R, st.base.z() + st.h);
-      const Ray ray{p, RandomDirection(rng, 0.05)};
-      if (CountSpans(tree, ray, out, s) != 1) {
-        if (!wrong) first = out.ToString();
-        ++wrong;
+  for (const Config& c : kConfigs)
+    for (bool tilted : {false, true}) {
+      const Stack st = MakeStack(c, tilted);
+      const double R = st.r;
+      auto a = Transformed(P(std::make_shared<Cone>(st.base, st.base + Vec3(0, 0, st.h), R, R / 2)),
+                           st.tilt);
+      auto b =
+          Transformed(P(std::make_shared<Cone>(Vec3::Zero(), Vec3(0, 0, 0.8 * st.h), R / 2, 0)),
+                      st.tilt * Transform::Translate(st.base + Vec3(0, 0, st.h)));
+      const CsgTree tree(*MakeUnion(Nodes(std::move(a), std::move(b))));
+      std::mt19937_64 rng(42);
+      EvalScratch s;
+      SpanList out;
+      int wrong = 0;
+      std::string first;
+      for (int i = 0; i < kRays; ++i) {
+        const Vec3 p = RandomInDisc(rng, st.base.x(), st.base.y(), 0.45 * R, st.base.z() + st.h);
+        const Ray ray{st.At(p), st.tilt.Vector(RandomDirection(rng, 0.05))};
+        if (CountSpans(tree, ray, out, s) != 1) {
+          if (!wrong) first = out.ToString();
+          ++wrong;
+        }
       }
+      EXPECT_EQ(wrong, 0) << c.Name() << T(tilted) << ": " << first;
     }
-    EXPECT_EQ(wrong, 0) << c.Name() << ": " << first;
-  }
 }
 
 TEST(Seams, TallCylinderMinusStackedCylindersIsEmpty) {
   // T (one primitive, z from o to o + 2h) minus A and B, wider, stacked: exactly empty. A gap
   // between A's top and B's bottom would leave a sliver of T: a speckle.
-  for (const Config& c : kConfigs) {
-    const Stack st = MakeStack(c);
-    const Stack wide{st.base, 1.5 * st.r, st.h};
-    auto t = P(std::make_shared<Cone>(st.base, st.base + Vec3(0, 0, 2 * st.h), st.r, st.r));
-    const CsgTree tree(*MakeDifference(Nodes(std::move(t), wide.A(), wide.B(0))));
-    std::mt19937_64 rng(43);
-    EvalScratch s;
-    SpanList out;
-    int wrong = 0;
-    std::string first;
-    for (int i = 0; i < kRays; ++i) {
-      const Vec3 p = RandomInDisc(rng, st.base.x(), st.base.y(), 0.9 * st.r, st.base.z() + st.h);
-      const Ray ray{p, RandomDirection(rng, 0.05)};
-      if (CountSpans(tree, ray, out, s) != 0) {
-        if (!wrong) first = out.ToString();
-        ++wrong;
+  for (const Config& c : kConfigs)
+    for (bool tilted : {false, true}) {
+      const Stack st = MakeStack(c, tilted);
+      const Stack wide{st.base, 1.5 * st.r, st.h, st.tilt};
+      auto t = Transformed(
+          P(std::make_shared<Cone>(st.base, st.base + Vec3(0, 0, 2 * st.h), st.r, st.r)), st.tilt);
+      const CsgTree tree(*MakeDifference(Nodes(std::move(t), wide.A(), wide.B(0))));
+      std::mt19937_64 rng(43);
+      EvalScratch s;
+      SpanList out;
+      int wrong = 0;
+      std::string first;
+      for (int i = 0; i < kRays; ++i) {
+        const Vec3 p = RandomInDisc(rng, st.base.x(), st.base.y(), 0.9 * st.r, st.base.z() + st.h);
+        const Ray ray{st.At(p), st.tilt.Vector(RandomDirection(rng, 0.05))};
+        if (CountSpans(tree, ray, out, s) != 0) {
+          if (!wrong) first = out.ToString();
+          ++wrong;
+        }
       }
+      EXPECT_EQ(wrong, 0) << c.Name() << T(tilted) << ": " << first;
     }
-    EXPECT_EQ(wrong, 0) << c.Name() << ": " << first;
-  }
 }
 
 TEST(Seams, RealGapOfOneMillionthStaysAGap) {
   // B lifted by 1e-6 of the model: a ray through a point in the gap (well inside the discs,
   // |d_z| >= 0.1 so it reaches both faces within 1e-5 of the model sideways) crosses A and B
   // and nothing between: the union has two spans, and T minus A and B keeps the gap's sliver.
-  for (const Config& c : kConfigs) {
-    if (!GapRepresentable(c)) continue;
-    const Stack st = MakeStack(c);
-    const double gap = 1e-6 * c.scale;
-    const CsgTree uni(*MakeUnion(Nodes(st.A(), st.B(gap))));
-    const Stack wide{st.base, 1.5 * st.r, st.h};
-    auto t = P(std::make_shared<Cone>(st.base, st.base + Vec3(0, 0, 2 * st.h), st.r, st.r));
-    const CsgTree diff(*MakeDifference(Nodes(std::move(t), wide.A(), wide.B(gap))));
-    std::mt19937_64 rng(44);
-    EvalScratch s;
-    SpanList out;
-    int wrongUnion = 0, wrongDiff = 0;
-    std::string first;
-    for (int i = 0; i < kRays; ++i) {
-      const Vec3 p =
-          RandomInDisc(rng, st.base.x(), st.base.y(), 0.9 * st.r, st.base.z() + st.h + gap / 2);
-      const Ray ray{p, RandomDirection(rng, 0.1)};
-      if (CountSpans(uni, ray, out, s) != 2) {
-        if (!wrongUnion) first = out.ToString();
-        ++wrongUnion;
+  for (const Config& c : kConfigs)
+    for (bool tilted : {false, true}) {
+      if (!GapRepresentable(c)) continue;
+      const Stack st = MakeStack(c, tilted);
+      const double gap = 1e-6 * c.scale;
+      const CsgTree uni(*MakeUnion(Nodes(st.A(), st.B(gap))));
+      const Stack wide{st.base, 1.5 * st.r, st.h, st.tilt};
+      auto t = Transformed(
+          P(std::make_shared<Cone>(st.base, st.base + Vec3(0, 0, 2 * st.h), st.r, st.r)), st.tilt);
+      const CsgTree diff(*MakeDifference(Nodes(std::move(t), wide.A(), wide.B(gap))));
+      std::mt19937_64 rng(44);
+      EvalScratch s;
+      SpanList out;
+      int wrongUnion = 0, wrongDiff = 0;
+      std::string first;
+      for (int i = 0; i < kRays; ++i) {
+        const Vec3 p =
+            RandomInDisc(rng, st.base.x(), st.base.y(), 0.9 * st.r, st.base.z() + st.h + gap / 2);
+        const Ray ray{st.At(p), st.tilt.Vector(RandomDirection(rng, 0.1))};
+        if (CountSpans(uni, ray, out, s) != 2) {
+          if (!wrongUnion) first = out.ToString();
+          ++wrongUnion;
+        }
+        if (CountSpans(diff, ray, out, s) != 1) ++wrongDiff;
       }
-      if (CountSpans(diff, ray, out, s) != 1) ++wrongDiff;
+      EXPECT_EQ(wrongUnion, 0) << c.Name() << T(tilted) << ": " << first;
+      EXPECT_EQ(wrongDiff, 0) << c.Name() << T(tilted);
     }
-    EXPECT_EQ(wrongUnion, 0) << c.Name() << ": " << first;
-    EXPECT_EQ(wrongDiff, 0) << c.Name();
-  }
 }
 
 TEST(Seams, SphereMinusSameSphereBuiltDifferentlyIsEmpty) {
@@ -215,66 +236,68 @@ TEST(Seams, SphereMinusSameSphereBuiltDifferentlyIsEmpty) {
 // Each leaf alone, through the transforms above: the seam face's crossing and the sphere's
 // crossings are within their error bounds of the exact model's, computed in long double.
 TEST(Seams, ErrorBoundsHoldAgainstLongDouble) {
-  for (const Config& c : kConfigs) {
-    const Stack st = MakeStack(c);
-    const CsgTree a(*st.A()), b(*st.B(0));
-    const Vec3 centre = Vec3::Constant(c.offset) + c.scale * Vec3(0.1, 0.2, 0.3);
-    const double R = 3 * c.scale;
-    const CsgTree sa(*P(std::make_shared<Sphere>(centre, R)));
-    const CsgTree sb(
-        *Transformed(P(std::make_shared<Sphere>(Vec3::Zero(), 1)),
-                     Transform::Translate(centre) * Transform::Scale(Vec3::Constant(R))));
-    std::mt19937_64 rng(46);
-    EvalScratch s;
-    SpanList out;
-    int violations = 0, checked = 0;
-    std::string first;
-    auto check = [&](double t, float err, long double exact, const char* what) {
-      ++checked;
-      if (std::abs(static_cast<long double>(t) - exact) > err) {
-        if (!violations)
-          first = std::string(what) + " t " + std::to_string(double(t)) + " err " +
-                  std::to_string(err) + " off by " + std::to_string(double(t - exact));
-        ++violations;
+  for (const Config& c : kConfigs)
+    for (bool tilted : {false, true}) {
+      if (tilted) continue;  // the exact tilted faces are not computed here
+      const Stack st = MakeStack(c, tilted);
+      const CsgTree a(*st.A()), b(*st.B(0));
+      const Vec3 centre = Vec3::Constant(c.offset) + c.scale * Vec3(0.1, 0.2, 0.3);
+      const double R = 3 * c.scale;
+      const CsgTree sa(*P(std::make_shared<Sphere>(centre, R)));
+      const CsgTree sb(
+          *Transformed(P(std::make_shared<Sphere>(Vec3::Zero(), 1)),
+                       Transform::Translate(centre) * Transform::Scale(Vec3::Constant(R))));
+      std::mt19937_64 rng(46);
+      EvalScratch s;
+      SpanList out;
+      int violations = 0, checked = 0;
+      std::string first;
+      auto check = [&](double t, float err, long double exact, const char* what) {
+        ++checked;
+        if (std::abs(static_cast<long double>(t) - exact) > err) {
+          if (!violations)
+            first = std::string(what) + " t " + std::to_string(double(t)) + " err " +
+                    std::to_string(err) + " off by " + std::to_string(double(t - exact));
+          ++violations;
+        }
+      };
+      for (int i = 0; i < kRays; ++i) {
+        const Vec3 p = RandomInDisc(rng, st.base.x(), st.base.y(), 0.9 * st.r, st.base.z() + st.h);
+        const Vec3 d = RandomDirection(rng, 0.05);
+        const Ray ray{p - 3 * st.h * d, d};
+        const long double zs = st.base.z() + st.h;  // the face both were built on: see below
+        const long double tSeam = (zs - ray.o.z()) / static_cast<long double>(ray.d.z());
+        for (const CsgTree* tr : {&a, &b}) {
+          tr->Spans(ray, TRange{-kInf, kInf}, out, s);
+          if (out.size() != 1) continue;
+          const Boundary& e = ray.d.z() > 0 ? (tr == &a ? out[0].out : out[0].in)
+                                            : (tr == &a ? out[0].in : out[0].out);
+          if (e.face == Cone::kSide) continue;
+          check(e.t, e.err, tSeam, tr == &a ? "cylinder A top" : "cylinder B bottom");
+        }
+        // The sphere |o + t d - c| = R in long double.
+        const Ray sr{centre + R * RandomDirection(rng, 0) * 0.9 - 4 * R * d, d};
+        using LVec = Eigen::Matrix<long double, 3, 1>;
+        const LVec f = sr.o.cast<long double>() - centre.cast<long double>();
+        const LVec dl = sr.d.cast<long double>();
+        const long double qa = dl.squaredNorm(), qb = f.dot(dl),
+                          qc = f.squaredNorm() - static_cast<long double>(R) * R;
+        const long double disc = qb * qb - qa * qc;
+        if (!(disc > 0)) continue;
+        const long double t0 = (-qb - std::sqrt(disc)) / qa, t1 = (-qb + std::sqrt(disc)) / qa;
+        for (const CsgTree* tr : {&sa, &sb}) {
+          tr->Spans(sr, TRange{-kInf, kInf}, out, s);
+          if (out.size() != 1) continue;
+          check(out[0].in.t, out[0].in.err, t0, "sphere in");
+          check(out[0].out.t, out[0].out.err, t1, "sphere out");
+        }
       }
-    };
-    for (int i = 0; i < kRays; ++i) {
-      const Vec3 p = RandomInDisc(rng, st.base.x(), st.base.y(), 0.9 * st.r, st.base.z() + st.h);
-      const Vec3 d = RandomDirection(rng, 0.05);
-      const Ray ray{p - 3 * st.h * d, d};
-      const long double zs = st.base.z() + st.h;  // the face both were built on: see below
-      const long double tSeam = (zs - ray.o.z()) / static_cast<long double>(ray.d.z());
-      for (const CsgTree* tr : {&a, &b}) {
-        tr->Spans(ray, TRange{-kInf, kInf}, out, s);
-        if (out.size() != 1) continue;
-        const Boundary& e = ray.d.z() > 0 ? (tr == &a ? out[0].out : out[0].in)
-                                          : (tr == &a ? out[0].in : out[0].out);
-        if (e.face == Cone::kSide) continue;
-        check(e.t, e.err, tSeam, tr == &a ? "cylinder A top" : "cylinder B bottom");
-      }
-      // The sphere |o + t d - c| = R in long double.
-      const Ray sr{centre + R * RandomDirection(rng, 0) * 0.9 - 4 * R * d, d};
-      using LVec = Eigen::Matrix<long double, 3, 1>;
-      const LVec f = sr.o.cast<long double>() - centre.cast<long double>();
-      const LVec dl = sr.d.cast<long double>();
-      const long double qa = dl.squaredNorm(), qb = f.dot(dl),
-                        qc = f.squaredNorm() - static_cast<long double>(R) * R;
-      const long double disc = qb * qb - qa * qc;
-      if (!(disc > 0)) continue;
-      const long double t0 = (-qb - std::sqrt(disc)) / qa, t1 = (-qb + std::sqrt(disc)) / qa;
-      for (const CsgTree* tr : {&sa, &sb}) {
-        tr->Spans(sr, TRange{-kInf, kInf}, out, s);
-        if (out.size() != 1) continue;
-        check(out[0].in.t, out[0].in.err, t0, "sphere in");
-        check(out[0].out.t, out[0].out.err, t1, "sphere out");
-      }
+      // (zs: A's top end and B's translation are both the double base.z + h; A's cap sits at
+      // p0 + |p1 - p0|, within an ulp of it, which the bounds' |p0| terms cover. The quotient's
+      // own rounding in long double is 2^-64 relative, far below the bounds.)
+      EXPECT_GT(checked, kRays);
+      EXPECT_EQ(violations, 0) << c.Name() << T(tilted) << ": " << first;
     }
-    // (zs: A's top end and B's translation are both the double base.z + h; A's cap sits at
-    // p0 + |p1 - p0|, within an ulp of it, which the bounds' |p0| terms cover. The quotient's
-    // own rounding in long double is 2^-64 relative, far below the bounds.)
-    EXPECT_GT(checked, kRays);
-    EXPECT_EQ(violations, 0) << c.Name() << ": " << first;
-  }
 }
 
 // The merges' laws with the rounding rule, on random lists whose ends sit on a coarse grid
