@@ -79,6 +79,10 @@ file(GLOB CSGRT_SIMD_SOURCES CONFIGURE_DEPENDS primitives/simd/*.cpp)
 add_library(csgrt_simd STATIC ${CSGRT_SIMD_SOURCES})
 target_link_libraries(csgrt_simd PUBLIC csgrt_primitives PkgConfig::CSGRT_HWY
                       PRIVATE csgrt_warnings)
+# csg/packet: the tree's first-hit and shadow queries on packets of rays, through those kernels.
+file(GLOB CSGRT_PACKET_SOURCES CONFIGURE_DEPENDS csg/packet/*.cpp)
+add_library(csgrt_packet STATIC ${CSGRT_PACKET_SOURCES})
+target_link_libraries(csgrt_packet PUBLIC csgrt_core csgrt_simd PRIVATE csgrt_warnings)
 
 # --- The CGAL reference (the only code that includes CGAL) ------------------------------------
 if(CSGRT_BUILD_REFERENCE)

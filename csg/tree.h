@@ -178,10 +178,14 @@ class CsgTree {
 
  private:
   friend class TreeCompiler;
+  friend class PacketTracer;  // the packet queries (csg/packet/) mirror Eval and FirstIn
   // Subtrees up to this many levels are evaluated by recursion (a few hundred bytes of stack per
   // level, well inside a worker thread's stack); taller ones, such as a right-nested difference
   // chain A - (B - (C - ...)) which does not flatten, by an explicit stack.
   static constexpr uint32_t kMaxRecursiveHeight = 512;
+  // Up to this many subtrahends crossing a ray are subtracted one at a time (each narrowing the
+  // window for the next, and stopping once nothing is left); beyond it they are united first.
+  static constexpr size_t kSequentialSubtrahends = 16;
 
   struct OpNode {
     NodeKind kind;                  // kPrimitive: a leaf reference
@@ -208,6 +212,11 @@ class CsgTree {
   // within [-h, h] first; false when the leaf's spans along r have no surface boundary.
   bool OwnLeafCrossing(uint32_t ownLeaf, const Ray& r, double h, EvalScratch& s, double* tc) const;
   void EvalLeaf(uint32_t leaf, const Ray& r, TRange range, SpanList& out, EvalScratch& s) const;
+  // Grows the error bounds of out, leaf l's spans along the object-space image of world ray r,
+  // by the rounding of that image.
+  static void GrowByRayRounding(const CompiledLeaf& l, const Ray& r, SpanList& out);
+  // Occluded's window half-width h along r (inf when r gives no usable scale).
+  double ShadowHalfWidth(const Ray& r) const;
   bool ContainsNode(int32_t node, const Vec3& p) const;
   // Eval and ContainsNode from the root without recursing through nodes taller than
   // kMaxRecursiveHeight: a right-nested chain 10^5 deep would overflow the stack.

@@ -12,10 +12,6 @@ namespace {
 // Scratch lists of the tall nodes' tasks up to this many spans are kept between rays.
 constexpr size_t kKeptTallListCapacity = 64;
 
-// Up to this many subtrahends crossing a ray are subtracted one at a time (each narrowing the
-// window for the next, and stopping once nothing is left); beyond it they are united first.
-constexpr size_t kSequentialSubtrahends = 16;
-
 }  // namespace
 
 void CsgTree::Spans(const Ray& r, TRange range, SpanList& out, EvalScratch& s) const {
@@ -124,6 +120,10 @@ void CsgTree::EvalLeaf(uint32_t leaf, const Ray& r, TRange range, SpanList& out,
   }
   const Ray ro = l.objectFromWorld.Apply(r);
   l.primitive->Spans(ro, range, leaf, out);
+  GrowByRayRounding(l, r, out);
+}
+
+void CsgTree::GrowByRayRounding(const CompiledLeaf& l, const Ray& r, SpanList& out) {
   if (out.empty()) return;
   // The object-space ray is off the exact one by up to eo (origin) and ed (direction) per
   // component; an end with sensitivity S moves by at most S (eo + |t| ed).

@@ -3,6 +3,7 @@
 #include <iterator>
 
 #include "csg/tree.h"
+#include "csg/tree_rules.h"
 
 // Queries on the compiled tree: the first visible boundary, the shadow test, the surfaces, and
 // point membership.
@@ -15,10 +16,6 @@ namespace {
 // extent from its entry, and widens the window fourfold until it holds a hit. (A speed choice
 // only: every window's answer is exact, since clipping commutes with the booleans.)
 constexpr double kFirstWindowFraction = 1.0 / 8;
-// Occluded first evaluates the shadow ray within t in [-h, tLight], h this fraction of the
-// scene's scale along the ray. (A speed choice only: a window that does not hold the own
-// crossing is widened to the whole line.)
-constexpr double kShadowWindowFraction = 1e-6;
 
 }  // namespace
 
@@ -223,59 +220,14 @@ bool CsgTree::GroupFirstHit(const Ray& r, TRange range, Boundary* hit, EvalScrat
   return found;
 }
 
-namespace {
-
-// The index among l's boundaries of the origin's crossing by its tag: ownLeaf's boundary nearest
-// t = 0 (2 * l.size() when none). *decided: it is nearer than reach, so the nearest on the whole
-// line when l holds [-reach, reach].
-size_t OwnByTag(const SpanList& l, uint32_t ownLeaf, double reach, bool* decided) {
-  const size_t nb = 2 * l.size();
-  size_t own = nb;
-  double dist = kInf;
-  for (size_t k = 0; k < nb; ++k) {
-    const Boundary& b = l.BoundaryAt(k);
-    if (b.leaf == ownLeaf && std::abs(b.t) < dist) {
-      dist = std::abs(b.t);
-      own = k;
-    }
-  }
-  *decided = dist < reach;
-  return own;
+double CsgTree::ShadowHalfWidth(const Ray& r) const {
+  // A small fraction of the scene's size (or of the ray's origin distance, for a point far
+  // outside the scene), in units of the ray's direction.
+  const double scale =
+      std::max(bounds_.IsFinite() ? bounds_.Scale() : 0.0, r.o.cwiseAbs().maxCoeff());
+  const double h = kShadowWindowFraction * scale / r.d.norm();
+  return h > 0 && std::isfinite(h) ? h : kInf;
 }
-
-// The index of the origin's crossing by its position: the boundary of l nearest tc, the own
-// leaf's crossing on its own spans. Where the result is bounded there by another operand's
-// coincident face (a union's operands with one top plane, a pocket's two cutters with one floor),
-// the leaf's own boundary is merged away and that face's, within rounding of tc, stands for it.
-// *decided: it is nearer to tc than lo, the low end of what l holds.
-size_t OwnByPosition(const SpanList& l, double tc, double lo, bool* decided) {
-  const size_t nb = 2 * l.size();
-  size_t own = nb;
-  double dist = kInf;
-  for (size_t k = 0; k < nb; ++k) {
-    const double d = std::abs(l.BoundaryAt(k).t - tc);
-    if (d < dist) {
-      dist = d;
-      own = k;
-    }
-  }
-  *decided = nb == 0 || dist < tc - lo;
-  return own;
-}
-
-// Whether a surface boundary of l other than boundary own lies in (0, tLight).
-bool BlockedExcept(const SpanList& l, size_t own, double tLight, Boundary* blocker) {
-  for (size_t k = 0; k < 2 * l.size(); ++k) {
-    const Boundary& b = l.BoundaryAt(k);
-    if (k != own && b.IsSurface() && b.t > 0 && b.t < tLight) {
-      if (blocker) *blocker = b;
-      return true;
-    }
-  }
-  return false;
-}
-
-}  // namespace
 
 bool CsgTree::Occluded(const Ray& r, double tLight, uint32_t ownLeaf, EvalScratch& s,
                        Boundary* blocker) const {
@@ -283,12 +235,7 @@ bool CsgTree::Occluded(const Ray& r, double tLight, uint32_t ownLeaf, EvalScratc
   ++s.counters.occludedRays;
   if (root_ < 0 || !r.IsValid() || !(tLight > 0)) return false;
   s.invDir = r.d.cwiseInverse();
-  // The window's half-width in t: a small fraction of the scene's size (or of the ray's origin
-  // distance, for a point far outside the scene), in units of the ray's direction.
-  const double scale =
-      std::max(bounds_.IsFinite() ? bounds_.Scale() : 0.0, r.o.cwiseAbs().maxCoeff());
-  double h = kShadowWindowFraction * scale / r.d.norm();
-  if (!(h > 0) || !std::isfinite(h)) h = kInf;
+  const double h = ShadowHalfWidth(r);
   if (nodes_[root_].kind == NodeKind::kGroup)
     return GroupOccluded(r, tLight, ownLeaf, h, s, blocker);
   return OccludedNode(root_, r, tLight, ownLeaf, h, s, blocker);

@@ -45,7 +45,7 @@ file(GLOB CSGRT_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
 list(FILTER CSGRT_RENDER_SOURCES EXCLUDE REGEX "/(oiio_module|mpi_module)\\.cpp$")
 add_library(csgrt_render STATIC ${CSGRT_RENDER_SOURCES})
 target_link_libraries(csgrt_render
-  PUBLIC csgrt::core TBB::tbb nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
+  PUBLIC csgrt::core csgrt_packet TBB::tbb nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
   PRIVATE csgrt_warnings PkgConfig::CLIPPER PkgConfig::FONTS PkgConfig::DXFLIB PkgConfig::LIBXML2)
 # hull() and minkowski() of meshes: CGAL's convex_hull_3 (csg/reference/convex_hull.h).
 target_link_libraries(csgrt_render PRIVATE csgrt_convex_hull)

@@ -18,7 +18,7 @@ function(csgrt_test_dir dir)
                        PROPERTIES LABELS ${dir})
 endfunction()
 
-csgrt_test_dir(csg csgrt::core)
+csgrt_test_dir(csg csgrt::core csgrt_packet)
 csgrt_test_dir(primitives csgrt::core)
 # The packet kernels against the scalar primitives on every SIMD target (packet_spans_test.cpp).
 pkg_check_modules(CSGRT_HWY_TEST REQUIRED IMPORTED_TARGET libhwy-test)

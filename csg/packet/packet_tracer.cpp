@@ -1,0 +1,427 @@
+#include "csg/packet/packet_tracer.h"
+
+#include <bit>
+#include <cmath>
+
+#include "csg/tree_rules.h"
+#include "primitives/box.h"
+#include "primitives/cone.h"
+#include "primitives/sphere.h"
+
+// Each function below mirrors the scalar one of the same name (tree_evaluate.cpp,
+// tree_query.cpp) with a lane mask: the same children over the same windows in the same order,
+// the same merges per lane, the same counters. A change to one must be made to the other;
+// packet_tracer_test compares them on random rays.
+
+namespace csgrt {
+
+namespace {
+
+template <class F>
+void ForEachLane(uint32_t mask, F&& f) {
+  while (mask) {
+    f(static_cast<size_t>(std::countr_zero(mask)));
+    mask &= mask - 1;
+  }
+}
+
+uint32_t Count(uint32_t mask) { return static_cast<uint32_t>(std::popcount(mask)); }
+
+uint32_t NonEmpty(const LaneSpans& l, uint32_t mask) {
+  uint32_t m = 0;
+  ForEachLane(mask, [&](size_t i) {
+    if (!l[i].empty()) m |= 1u << i;
+  });
+  return m;
+}
+
+}  // namespace
+
+struct PacketTracer::Lanes {
+  Ray ray[kPacketLanes];
+  Vec3 inv[kPacketLanes];
+  TRange Range(const Windows& w, size_t i) const { return TRange{w.lo[i], w.hi[i]}; }
+};
+
+PacketTracer::PacketTracer(const CsgTree& tree) : tree_(tree) {
+  leafKinds_.reserve(tree.leaves_.size());
+  for (const CompiledLeaf& l : tree.leaves_) {
+    const Primitive* p = l.primitive.get();
+    LeafKind k = LeafKind::kScalar;
+    if (dynamic_cast<const Sphere*>(p))
+      k = LeafKind::kSphere;
+    else if (dynamic_cast<const Box*>(p))
+      k = LeafKind::kBox;
+    else if (const auto* c = dynamic_cast<const Cone*>(p); c && !c->hasApex())
+      k = LeafKind::kCone;
+    leafKinds_.push_back(k);
+  }
+}
+
+uint32_t PacketTracer::BoundsMask(const Bounds3& b, const Lanes& L, const Windows& w,
+                                  uint32_t active) const {
+  uint32_t m = 0;
+  ForEachLane(active, [&](size_t i) {
+    if (b.IntersectP(L.ray[i], L.inv[i], L.Range(w, i), nullptr, nullptr)) m |= 1u << i;
+  });
+  return m;
+}
+
+void PacketTracer::EvalLeaf(uint32_t leaf, const Lanes& L, const Windows& w, uint32_t active,
+                            LaneSpans& out, EvalScratch& s, PacketScratch& ps) const {
+  const CompiledLeaf& l = tree_.leaves_[leaf];
+  const LeafKind kind = leafKinds_[leaf];
+  if (kind == LeafKind::kScalar) {
+    ForEachLane(active,
+                [&](size_t i) { tree_.EvalLeaf(leaf, L.ray[i], L.Range(w, i), out[i], s); });
+    return;
+  }
+  s.counters.primitiveTests += Count(active);
+  simd::RayPacket& rays = ps.objectRays_;
+  rays.Clear();
+  size_t laneOf[kPacketLanes];
+  ForEachLane(active, [&](size_t i) {
+    laneOf[rays.count] = i;
+    rays.Add(l.identity ? L.ray[i] : l.objectFromWorld.Apply(L.ray[i]), L.Range(w, i));
+  });
+  simd::PacketSpans& spans = ps.leafSpans_;
+  switch (kind) {
+    case LeafKind::kSphere:
+      simd::SphereSpans(static_cast<const Sphere&>(*l.primitive), rays, spans);
+      break;
+    case LeafKind::kBox:
+      simd::BoxSpans(static_cast<const Box&>(*l.primitive), rays, spans);
+      break;
+    case LeafKind::kCone:
+      simd::ConeSpans(static_cast<const Cone&>(*l.primitive), rays, spans);
+      break;
+    case LeafKind::kScalar:
+      break;
+  }
+  for (size_t k = 0; k < rays.count; ++k) {
+    const size_t i = laneOf[k];
+    spans.SpansAt(k, rays, leaf, out[i]);
+    if (!l.identity) CsgTree::GrowByRayRounding(l, L.ray[i], out[i]);
+  }
+}
+
+void PacketTracer::Eval(int32_t node, const Lanes& L, const Windows& w, uint32_t active,
+                        LaneSpans& out, EvalScratch& s, PacketScratch& ps, size_t depth) const {
+  const CsgTree::OpNode& n = tree_.nodes_[node];
+  if (CsgTree::UnionLike(n.kind) && n.bvh) {
+    // Each lane's own candidates: the scalar path.
+    ForEachLane(active, [&](size_t i) {
+      s.invDir = L.inv[i];
+      tree_.Eval(node, L.ray[i], L.Range(w, i), out[i], s, depth);
+    });
+    return;
+  }
+  s.counters.nodesVisited += Count(active);
+  ForEachLane(active, [&](size_t i) { out[i].clear(); });
+  const uint32_t live = BoundsMask(n.bounds, L, w, active);
+  s.counters.boundsCulled += Count(active & ~live);
+  if (!live) return;
+  switch (n.kind) {
+    case NodeKind::kPrimitive:
+      EvalLeaf(n.leaf, L, w, live, out, s, ps);
+      return;
+
+    case NodeKind::kUnion:
+    case NodeKind::kGroup: {
+      const size_t m = n.children.size();
+      LaneSpans* lists[64];
+      const bool onStack = m <= 64;
+      std::vector<LaneSpans*> many;
+      if (!onStack) many.resize(m);
+      LaneSpans** child = onStack ? lists : many.data();
+      for (size_t c = 0; c < m; ++c) {
+        child[c] = &ps.Push();
+        Eval(n.children[c], L, w, live, *child[c], s, ps, depth + 1);
+      }
+      std::vector<const SpanList*>& ptrs = s.ListPtrs(depth);
+      ForEachLane(live, [&](size_t i) {
+        ptrs.clear();
+        for (size_t c = 0; c < m; ++c)
+          if (!(*child[c])[i].empty()) ptrs.push_back(&(*child[c])[i]);
+        if (ptrs.size() == 1) {
+          out[i] = *ptrs[0];
+        } else if (ptrs.size() == 2) {
+          Union(*ptrs[0], *ptrs[1], out[i]);
+          ++s.counters.merges;
+        } else if (ptrs.size() > 2) {
+          UnionAll(ptrs.data(), ptrs.size(), out[i], s.Events());
+          s.counters.merges += ptrs.size() - 1;
+        }
+      });
+      ps.Pop(m);
+      return;
+    }
+
+    case NodeKind::kIntersection: {
+      Eval(n.children[0], L, w, live, out, s, ps, depth + 1);
+      LaneSpans& child = ps.Push();
+      uint32_t lanes = live;
+      for (size_t c = 1; c < n.children.size(); ++c) {
+        lanes = NonEmpty(out, lanes);
+        if (!lanes) break;
+        Windows narrowed;
+        ForEachLane(lanes, [&](size_t i) {
+          narrowed.lo[i] = out[i].front().in.t;
+          narrowed.hi[i] = out[i].back().out.t;
+        });
+        Eval(n.children[c], L, narrowed, lanes, child, s, ps, depth + 1);
+        ForEachLane(lanes, [&](size_t i) {
+          Intersection(out[i], child[i], ps.tmp_);
+          ++s.counters.merges;
+          out[i] = ps.tmp_;
+        });
+      }
+      ps.Pop();
+      return;
+    }
+
+    case NodeKind::kDifference:
+      Eval(n.children[0], L, w, live, out, s, ps, depth + 1);
+      Subtract(node, L, live, out, s, ps, depth);
+      return;
+  }
+}
+
+void PacketTracer::Subtract(int32_t node, const Lanes& L, uint32_t active, LaneSpans& out,
+                            EvalScratch& s, PacketScratch& ps, size_t depth) const {
+  const CsgTree::OpNode& n = tree_.nodes_[node];
+  uint32_t lanes = NonEmpty(out, active);
+  if (!lanes) return;
+  if (n.bvh || n.children.size() - 1 > CsgTree::kSequentialSubtrahends) {
+    // Each lane's own candidates, or their union first: the scalar path.
+    ForEachLane(lanes, [&](size_t i) {
+      s.invDir = L.inv[i];
+      tree_.Subtract(n, L.ray[i], out[i], s, depth);
+    });
+    return;
+  }
+  LaneSpans& child = ps.Push();
+  for (size_t c = 1; c < n.children.size(); ++c) {
+    lanes = NonEmpty(out, lanes);
+    if (!lanes) break;
+    Windows narrowed;
+    ForEachLane(lanes, [&](size_t i) {
+      narrowed.lo[i] = out[i].front().in.t;
+      narrowed.hi[i] = out[i].back().out.t;
+    });
+    Eval(n.children[c], L, narrowed, lanes, child, s, ps, depth + 1);
+    ForEachLane(lanes, [&](size_t i) {
+      if (child[i].empty()) return;
+      Difference(out[i], child[i], ps.tmp_);
+      ++s.counters.merges;
+      out[i] = ps.tmp_;
+    });
+  }
+  ps.Pop();
+}
+
+uint32_t PacketTracer::FirstIn(int32_t node, const Lanes& L, const Windows& w, uint32_t active,
+                               Boundary* b, EvalScratch& s, PacketScratch& ps, size_t depth) const {
+  const CsgTree::OpNode& n = tree_.nodes_[node];
+  uint32_t found = 0;
+  if (n.bvh && n.kind != NodeKind::kIntersection) {
+    // A near-first BVH walk, or the widening windows of a difference, per lane: the scalar path.
+    ForEachLane(active, [&](size_t i) {
+      s.invDir = L.inv[i];
+      if (tree_.FirstIn(node, L.ray[i], L.Range(w, i), &b[i], s, depth)) found |= 1u << i;
+    });
+    return found;
+  }
+  switch (n.kind) {
+    case NodeKind::kPrimitive: {
+      s.counters.nodesVisited += Count(active);
+      const uint32_t live = BoundsMask(n.bounds, L, w, active);
+      s.counters.boundsCulled += Count(active & ~live);
+      if (!live) return 0;
+      LaneSpans& l = ps.Push();
+      EvalLeaf(n.leaf, L, w, live, l, s, ps);
+      ForEachLane(live, [&](size_t i) {
+        if (l[i].empty()) return;
+        b[i] = l[i].front().in;
+        found |= 1u << i;
+      });
+      ps.Pop();
+      return found;
+    }
+
+    case NodeKind::kUnion:
+    case NodeKind::kGroup: {
+      s.counters.nodesVisited += Count(active);
+      const uint32_t live = BoundsMask(n.bounds, L, w, active);
+      s.counters.boundsCulled += Count(active & ~live);
+      Windows window = w;
+      uint32_t open = live;
+      Boundary cb[kPacketLanes];
+      for (size_t c = 0; c < n.children.size() && open; ++c) {
+        const uint32_t f = FirstIn(n.children[c], L, window, open, cb, s, ps, depth + 1);
+        ForEachLane(f, [&](size_t i) {
+          if ((found >> i & 1) && !(cb[i].t < b[i].t)) return;
+          b[i] = cb[i];
+          found |= 1u << i;
+          window.hi[i] = cb[i].t;
+          if (window.hi[i] <= w.lo[i]) open &= ~(1u << i);  // nothing can come before the start
+        });
+      }
+      return found;
+    }
+
+    case NodeKind::kIntersection: {
+      LaneSpans& l = ps.Push();
+      Eval(node, L, w, active, l, s, ps, depth);
+      ForEachLane(active, [&](size_t i) {
+        if (l[i].empty()) return;
+        b[i] = l[i].front().in;
+        found |= 1u << i;
+      });
+      ps.Pop();
+      return found;
+    }
+
+    case NodeKind::kDifference: {
+      // Without a BVH the scalar code subtracts within one window, the whole range.
+      s.counters.nodesVisited += Count(active);
+      const uint32_t live = BoundsMask(n.bounds, L, w, active);
+      s.counters.boundsCulled += Count(active & ~live);
+      if (!live) return 0;
+      LaneSpans& minuend = ps.Push();
+      LaneSpans& out = ps.Push();
+      Eval(n.children[0], L, w, live, minuend, s, ps, depth + 1);
+      const uint32_t lanes = NonEmpty(minuend, live);
+      ForEachLane(lanes, [&](size_t i) {
+        out[i] = minuend[i];
+        out[i].Clip(L.Range(w, i));
+      });
+      Subtract(node, L, lanes, out, s, ps, depth);
+      ForEachLane(lanes, [&](size_t i) {
+        if (out[i].empty()) return;
+        b[i] = out[i].front().in;
+        found |= 1u << i;
+      });
+      ps.Pop(2);
+      return found;
+    }
+  }
+  return found;
+}
+
+uint32_t PacketTracer::FirstHit(const simd::RayPacket& rays, uint32_t active, Boundary* hits,
+                                EvalScratch& s, PacketScratch& ps) const {
+  s.counters.rays += Count(active);
+  s.counters.firstHitRays += Count(active);
+  const int32_t root = tree_.root_;
+  if (root < 0) return 0;
+  Lanes L;
+  Windows w;
+  uint32_t lanes = 0;
+  ForEachLane(active, [&](size_t i) {
+    L.ray[i] = rays.RayAt(i);
+    w.lo[i] = rays.tMin[i];
+    w.hi[i] = rays.tMax[i];
+    const TRange range = L.Range(w, i);
+    if (!L.ray[i].IsValid() || std::isnan(range.min) || std::isnan(range.max) || range.Empty())
+      return;
+    L.inv[i] = L.ray[i].d.cwiseInverse();
+    lanes |= 1u << i;
+  });
+  const CsgTree::OpNode& n = tree_.nodes_[root];
+  uint32_t found = 0;
+  if (n.kind == NodeKind::kGroup || n.height > CsgTree::kMaxRecursiveHeight) {
+    ForEachLane(lanes, [&](size_t i) {
+      s.invDir = L.inv[i];
+      const bool hit = n.kind == NodeKind::kGroup
+                           ? tree_.GroupFirstHit(L.ray[i], L.Range(w, i), &hits[i], s)
+                           : tree_.VisibleIn(root, L.ray[i], L.Range(w, i), &hits[i], s, 0);
+      if (hit) found |= 1u << i;
+    });
+    return found;
+  }
+  Boundary b[kPacketLanes];
+  const uint32_t entered = FirstIn(root, L, w, lanes, b, s, ps, 0);
+  uint32_t inside = 0;
+  ForEachLane(entered, [&](size_t i) {
+    if (b[i].IsSurface()) {
+      hits[i] = b[i];
+      found |= 1u << i;
+    } else {
+      inside |= 1u << i;
+    }
+  });
+  if (inside) {
+    // The ray starts inside the solid: the visible wall is the first span's out.
+    LaneSpans& l = ps.Push();
+    Eval(root, L, w, inside, l, s, ps, 0);
+    ForEachLane(inside, [&](size_t i) {
+      if (l[i].empty() || !l[i].front().out.IsSurface()) return;
+      hits[i] = l[i].front().out;
+      found |= 1u << i;
+    });
+    ps.Pop();
+  }
+  return found;
+}
+
+uint32_t PacketTracer::Occluded(const simd::RayPacket& rays, uint32_t active,
+                                const uint32_t* ownLeaf, EvalScratch& s, PacketScratch& ps) const {
+  s.counters.rays += Count(active);
+  s.counters.occludedRays += Count(active);
+  const int32_t root = tree_.root_;
+  if (root < 0) return 0;
+  Lanes L;
+  Windows w;
+  double h[kPacketLanes];
+  uint32_t lanes = 0;
+  ForEachLane(active, [&](size_t i) {
+    L.ray[i] = rays.RayAt(i);
+    const double tLight = rays.tMax[i];
+    if (!L.ray[i].IsValid() || !(tLight > 0)) return;
+    L.inv[i] = L.ray[i].d.cwiseInverse();
+    h[i] = tree_.ShadowHalfWidth(L.ray[i]);
+    w.lo[i] = -h[i];
+    w.hi[i] = tLight;
+    lanes |= 1u << i;
+  });
+  const CsgTree::OpNode& n = tree_.nodes_[root];
+  uint32_t blocked = 0;
+  // The lanes the packet cannot decide: the scalar rule from the start.
+  auto scalar = [&](uint32_t mask) {
+    ForEachLane(mask, [&](size_t i) {
+      s.invDir = L.inv[i];
+      const bool b =
+          n.kind == NodeKind::kGroup
+              ? tree_.GroupOccluded(L.ray[i], w.hi[i], ownLeaf[i], h[i], s, nullptr)
+              : tree_.OccludedNode(root, L.ray[i], w.hi[i], ownLeaf[i], h[i], s, nullptr);
+      if (b) blocked |= 1u << i;
+    });
+  };
+  if (n.kind == NodeKind::kGroup || n.height > CsgTree::kMaxRecursiveHeight) {
+    scalar(lanes);
+    return blocked;
+  }
+  uint32_t windowed = 0;
+  ForEachLane(lanes, [&](size_t i) {
+    if (h[i] < kInf) windowed |= 1u << i;
+  });
+  scalar(lanes & ~windowed);
+  if (!windowed) return blocked;
+  LaneSpans& l = ps.Push();
+  Eval(root, L, w, windowed, l, s, ps, 0);
+  uint32_t undecided = 0;
+  ForEachLane(windowed, [&](size_t i) {
+    bool decided = false;
+    const size_t own = OwnByTag(l[i], ownLeaf[i], h[i], &decided);
+    if (!decided)
+      undecided |= 1u << i;
+    else if (BlockedExcept(l[i], own, w.hi[i], nullptr))
+      blocked |= 1u << i;
+  });
+  ps.Pop();
+  scalar(undecided);
+  return blocked;
+}
+
+}  // namespace csgrt
