@@ -170,6 +170,8 @@ class CsgTree {
   }
 
   Bounds3 Bounds() const { return bounds_; }
+  // Non-solid leaves (triangles, planes), which SurfaceHit and SurfaceOccluded test.
+  size_t SurfaceCount() const { return surfaces_.size(); }
   bool Empty() const { return root_ < 0 && surfaces_.empty(); }
   const std::vector<CompiledLeaf>& Leaves() const { return leaves_; }
   const CompileStats& Stats() const { return stats_; }
@@ -186,6 +188,10 @@ class CsgTree {
   // Up to this many subtrahends crossing a ray are subtracted one at a time (each narrowing the
   // window for the next, and stopping once nothing is left); beyond it they are united first.
   static constexpr size_t kSequentialSubtrahends = 16;
+  // FirstHit on a difference with a BVH first subtracts within this fraction of the minuend's
+  // extent from its entry, and widens the window fourfold until it holds a hit. (A speed choice
+  // only: every window's answer is exact, since clipping commutes with the booleans.)
+  static constexpr double kFirstWindowFraction = 1.0 / 8;
 
   struct OpNode {
     NodeKind kind;                  // kPrimitive: a leaf reference

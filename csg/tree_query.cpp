@@ -10,15 +10,6 @@
 
 namespace csgrt {
 
-namespace {
-
-// FirstHit on a difference with a BVH first subtracts within this fraction of the minuend's
-// extent from its entry, and widens the window fourfold until it holds a hit. (A speed choice
-// only: every window's answer is exact, since clipping commutes with the booleans.)
-constexpr double kFirstWindowFraction = 1.0 / 8;
-
-}  // namespace
-
 bool CsgTree::FirstIn(int32_t node, const Ray& r, TRange range, Boundary* b, EvalScratch& s,
                       size_t depth) const {
   const OpNode& n = nodes_[node];

@@ -105,8 +105,48 @@ class SampleTracer {
 
   Vec3 operator()(const Ray& r, TraceScratch& s) const {
     Boundary hit;
-    if (!FindVisibleHit(tree_, r, tmin_, s, &hit))
-      return mode_ == RenderMode::kColor ? scene_.background : Vec3::Zero();
+    if (!FindVisibleHit(tree_, r, tmin_, s, &hit)) return Miss();
+    return AtHit(r, hit, s);
+  }
+
+  // The same for count rays: out[i] = (*this)(rays[i], s). The visible hits are found a packet
+  // at a time.
+  void operator()(const Ray* rays, size_t count, Vec3* out, TraceScratch& s) const {
+    for (size_t first = 0; first < count; first += kPacketLanes) {
+      const size_t n = std::min(kPacketLanes, count - first);
+      simd::RayPacket packet;
+      for (size_t i = 0; i < n; ++i) packet.Add(rays[first + i], TRange{tmin_, kInf});
+      Boundary hits[kPacketLanes];
+      const uint32_t all = n == 32 ? ~0u : (1u << n) - 1;
+      const uint32_t found = FindVisibleHits(tree_, packets_, packet, all, s, hits);
+      if (mode_ == RenderMode::kColor) {
+        for (size_t i = 0; i < n; ++i)
+          if (!(found >> i & 1)) out[first + i] = Miss();
+        shader_.ShadePacket(packets_, rays + first, hits, found, n, out + first, s);
+        continue;
+      }
+      for (size_t i = 0; i < n; ++i)
+        out[first + i] = found >> i & 1 ? AtHit(rays[first + i], hits[i], s) : Miss();
+    }
+  }
+
+  // The visible hit's t of each ray (+inf for a miss): raw distances.
+  void Distances(const Ray* rays, size_t count, double* out, TraceScratch& s) const {
+    for (size_t first = 0; first < count; first += kPacketLanes) {
+      const size_t n = std::min(kPacketLanes, count - first);
+      simd::RayPacket packet;
+      for (size_t i = 0; i < n; ++i) packet.Add(rays[first + i], TRange{tmin_, kInf});
+      Boundary hits[kPacketLanes];
+      const uint32_t all = n == 32 ? ~0u : (1u << n) - 1;
+      const uint32_t found = FindVisibleHits(tree_, packets_, packet, all, s, hits);
+      for (size_t i = 0; i < n; ++i) out[first + i] = found >> i & 1 ? hits[i].t : kInf;
+    }
+  }
+
+ private:
+  Vec3 Miss() const { return mode_ == RenderMode::kColor ? scene_.background : Vec3::Zero(); }
+
+  Vec3 AtHit(const Ray& r, const Boundary& hit, TraceScratch& s) const {
     switch (mode_) {
       case RenderMode::kColor:
         return shader_.Shade(r, hit, s);
@@ -121,10 +161,10 @@ class SampleTracer {
     return Vec3::Zero();
   }
 
- private:
   const Scene& scene_;
   const CsgTree& tree_;
   const Shader shader_;
+  const PacketTracer packets_{tree_};
   RenderMode mode_;
   double tmin_, near_, far_;
 };
@@ -249,6 +289,10 @@ void Renderer::RenderTiles(const TileSource& nextTile, const TileSink& finished,
     std::vector<double> offsets;   // one pixel's sample offsets
     std::vector<FilmSample> film;  // a tile's samples with its margin (filtered only)
     std::vector<float> pixels;     // the tile being rendered, row by row
+    // One row's samples (with the filter's margin): traced together, a packet at a time.
+    std::vector<Ray> rays;
+    std::vector<Vec3> values;
+    std::vector<double> distances;
     uint64_t marginSamples = 0, unweightedPixels = 0, tiles = 0;
   };
   const size_t filmPixels = filtered ? static_cast<size_t>(std::min(ts, width) + 2 * margin) *
@@ -259,6 +303,10 @@ void Renderer::RenderTiles(const TileSource& nextTile, const TileSink& finished,
     w.offsets.resize(2 * static_cast<size_t>(n));
     w.film.resize(filmPixels * n);
     w.pixels.resize(static_cast<size_t>(std::min(ts, width)) * std::min(ts, height) * channels);
+    const size_t rowSamples = static_cast<size_t>(std::min(ts, width) + 2 * margin) * n;
+    w.rays.resize(rowSamples);
+    w.values.resize(rowSamples);
+    w.distances.resize(rowSamples);
   }
   std::atomic<bool> cancelled{false}, exhausted{false};
   const double invCount = 1.0 / n;
@@ -297,27 +345,32 @@ void Renderer::RenderTiles(const TileSource& nextTile, const TileSink& finished,
 
   // Raw distances: t of the visible hit through the pixel's centre (+inf for a miss).
   auto rawTile = [&](const TileRect& tr, WorkerScratch& w) {
-    for (int y = tr.y0; y < tr.y1; ++y)
-      for (int x = tr.x0; x < tr.x1; ++x) {
-        Boundary hit;
-        const Ray r = cameraRay(x, y, 0, offsetsOf(x, y, w.offsets.data()));
-        const bool found = FindVisibleHit(tree_, r, tmin, w.s, &hit);
-        w.pixels[(static_cast<size_t>(y - tr.y0) * tr.Width() + (x - tr.x0))] =
-            static_cast<float>(found ? hit.t : kInf);
-      }
+    const size_t tw = static_cast<size_t>(tr.Width());
+    for (int y = tr.y0; y < tr.y1; ++y) {
+      for (int x = tr.x0; x < tr.x1; ++x)
+        w.rays[x - tr.x0] = cameraRay(x, y, 0, offsetsOf(x, y, w.offsets.data()));
+      trace.Distances(w.rays.data(), tw, w.distances.data(), w.s);
+      for (size_t i = 0; i < tw; ++i)
+        w.pixels[static_cast<size_t>(y - tr.y0) * tw + i] = static_cast<float>(w.distances[i]);
+    }
   };
 
   // No filter: each pixel the average of its own samples.
   auto plainTile = [&](const TileRect& tr, WorkerScratch& w) {
-    for (int y = tr.y0; y < tr.y1; ++y)
+    const size_t tw = static_cast<size_t>(tr.Width());
+    for (int y = tr.y0; y < tr.y1; ++y) {
       for (int x = tr.x0; x < tr.x1; ++x) {
         const double* off = offsetsOf(x, y, w.offsets.data());
+        for (int k = 0; k < n; ++k) w.rays[(x - tr.x0) * n + k] = cameraRay(x, y, k, off);
+      }
+      trace(w.rays.data(), tw * n, w.values.data(), w.s);
+      for (size_t i = 0; i < tw; ++i) {
         Vec3 sum = Vec3::Zero();
-        for (int k = 0; k < n; ++k) sum += trace(cameraRay(x, y, k, off), w.s);
-        float* px =
-            &w.pixels[(static_cast<size_t>(y - tr.y0) * tr.Width() + (x - tr.x0)) * channels];
+        for (int k = 0; k < n; ++k) sum += w.values[i * n + k];
+        float* px = &w.pixels[(static_cast<size_t>(y - tr.y0) * tw + i) * channels];
         for (int c = 0; c < channels; ++c) px[c] = static_cast<float>(sum[c] * invCount);
       }
+    }
   };
 
   // A filter: the tile's samples and those of a margin of neighbours, regenerated (they are
@@ -328,19 +381,22 @@ void Renderer::RenderTiles(const TileSource& nextTile, const TileSink& finished,
     const int ey0 = std::max(0, tr.y0 - margin), ey1 = std::min(height, tr.y1 + margin);
     const int ew = ex1 - ex0;
     FilmSample* film = w.film.data();
-    for (int y = ey0; y < ey1; ++y)
+    for (int y = ey0; y < ey1; ++y) {
       for (int x = ex0; x < ex1; ++x) {
         const double* off = offsetsOf(x, y, w.offsets.data());
         FilmSample* f = film + (static_cast<size_t>(y - ey0) * ew + (x - ex0)) * n;
         for (int k = 0; k < n; ++k) {
-          const Vec3 v = trace(cameraRay(x, y, k, off), w.s);
-          f[k] = FilmSample{
-              static_cast<float>(off[2 * k]),
-              static_cast<float>(off[2 * k + 1]),
-              {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])}};
+          w.rays[(x - ex0) * n + k] = cameraRay(x, y, k, off);
+          f[k].x = static_cast<float>(off[2 * k]);
+          f[k].y = static_cast<float>(off[2 * k + 1]);
         }
         if (x < tr.x0 || x >= tr.x1 || y < tr.y0 || y >= tr.y1) w.marginSamples += n;
       }
+      trace(w.rays.data(), static_cast<size_t>(ew) * n, w.values.data(), w.s);
+      FilmSample* row = film + static_cast<size_t>(y - ey0) * ew * n;
+      for (size_t i = 0; i < static_cast<size_t>(ew) * n; ++i)
+        for (int c = 0; c < 3; ++c) row[i].v[c] = static_cast<float>(w.values[i][c]);
+    }
     for (int y = tr.y0; y < tr.y1; ++y)
       for (int x = tr.x0; x < tr.x1; ++x) {
         double sum[3] = {0, 0, 0}, wsum = 0;

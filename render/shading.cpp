@@ -1,6 +1,7 @@
 #include "render/shading.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "render/material.h"
@@ -47,6 +48,27 @@ bool FindVisibleHit(const CsgTree& tree, const Ray& r, double tmin, TraceScratch
       (!found || t < hit->t)) {
     *hit = Boundary{t, leaf, face, false};
     found = true;
+  }
+  return found;
+}
+
+uint32_t FindVisibleHits(const CsgTree& tree, const PacketTracer& packets,
+                         const simd::RayPacket& rays, uint32_t active, TraceScratch& s,
+                         Boundary* hits) {
+  s.primaryRays += static_cast<uint64_t>(std::popcount(active));
+  uint32_t found = packets.FirstHit(rays, active, hits, s.eval, s.packets);
+  if (tree.SurfaceCount() == 0) return found;
+  for (uint32_t m = active; m; m &= m - 1) {
+    const size_t i = static_cast<size_t>(std::countr_zero(m));
+    const bool solid = found >> i & 1;
+    double t;
+    uint32_t leaf, face;
+    if (tree.SurfaceHit(rays.RayAt(i), TRange{rays.tMin[i], solid ? hits[i].t : kInf}, &t, &leaf,
+                        &face) &&
+        (!solid || t < hits[i].t)) {
+      hits[i] = Boundary{t, leaf, face, false};
+      found |= 1u << i;
+    }
   }
   return found;
 }
@@ -241,8 +263,13 @@ Vec3 Shader::LightContribution(const Light& light, const Vec3& p, const Vec3& n,
 Vec3 Shader::ShadowFactor(const Vec3& p, const Boundary& own, const Vec3& toLight, double tLight,
                           TraceScratch& s) const {
   // The any-hit test first: most lit points have no blocker at all.
-  const bool blocked = TraceShadow(tree_, p, own, toLight, tLight, s).blocked;
-  if (!blocked || mit_ || !transparentBlockers_) return blocked ? Vec3::Zero() : Vec3::Ones();
+  if (!TraceShadow(tree_, p, own, toLight, tLight, s).blocked) return Vec3::Ones();
+  return BlockedFactor(p, own, toLight, tLight, s);
+}
+
+Vec3 Shader::BlockedFactor(const Vec3& p, const Boundary& own, const Vec3& toLight,
+                           double tLight, TraceScratch& s) const {
+  if (mit_ || !transparentBlockers_) return Vec3::Zero();
   // Walk the blockers one by one, each leg starting exactly on the last one's surface.
   const bool point = tLight < kInf;
   const Vec3 light = p + toLight;
@@ -298,20 +325,88 @@ Vec3 Shader::ShadeAt(const Ray& r, const Boundary& hit, int depth, double weight
   // back of a triangle, the inside of a glass) is lit as the side the viewer sees; scenes that
   // ask for the MIT 6.837 convention (shadeBack off) show it black.
   if (n.dot(r.d) > 0 && !scene_.shadeBack) return Vec3::Zero();
+  return ShadeSurface(r, hit, p, n, depth, weight, s, nullptr);
+}
+
+Vec3 Shader::ShadeSurface(const Ray& r, const Boundary& hit, const Vec3& p, const Vec3& n,
+                          int depth, double weight, TraceScratch& s,
+                          const KnownShadows* shadows) const {
   const int m = tree_.MaterialOf(hit);
   const Material& mat = MaterialAt(m);
-  if (!mat.IsPattern()) return ShadePlain(mat, r, p, n, hit, depth, weight, s);
+  if (!mat.IsPattern()) return ShadePlain(mat, r, p, n, hit, depth, weight, s, shadows);
   // Shading is linear in the mix: each plain material lit (and its rays traced) on its own.
   const MaterialMix mix = ResolveMaterial(scene_.materials, m, p);
   Vec3 c = Vec3::Zero();
   for (int k = 0; k < mix.count; ++k)
-    c += mix.weight[k] *
-         ShadePlain(scene_.materials[mix.index[k]], r, p, n, hit, depth, weight * mix.weight[k], s);
+    c += mix.weight[k] * ShadePlain(scene_.materials[mix.index[k]], r, p, n, hit, depth,
+                                    weight * mix.weight[k], s, shadows);
   return c;
 }
 
+void Shader::ShadePacket(const PacketTracer& packets, const Ray* rays, const Boundary* hits,
+                         uint32_t found, size_t count, Vec3* out, TraceScratch& s) const {
+  Vec3 p[kPacketLanes], n[kPacketLanes];
+  uint32_t lit = 0;
+  for (size_t i = 0; i < count; ++i) {
+    if (!(found >> i & 1)) continue;
+    p[i] = rays[i].At(hits[i].t);
+    n[i] = tree_.WorldNormal(rays[i], hits[i]);
+    if (n[i].dot(rays[i].d) > 0 && !scene_.shadeBack) {
+      out[i] = Vec3::Zero();  // as ShadeAt: a back face the scene shows black
+      continue;
+    }
+    lit |= 1u << i;
+  }
+  const size_t lights = scene_.lights.size();
+  s.lightFactors.resize(kPacketLanes * lights);
+  s.lightKnown.assign(kPacketLanes * lights, 0);
+  if (shadows_) {
+    // Per light, the shadow rays of the lit hits that face it (those ShadePlain traces for
+    // every material), traced together.
+    for (size_t l = 0; l < lights; ++l) {
+      simd::RayPacket shadowRays;
+      uint32_t own[kPacketLanes] = {};
+      uint32_t wanted = 0;
+      for (size_t i = 0; i < count; ++i) {
+        Vec3 toLight = Vec3::UnitZ(), radiance;
+        double tLight = 1;
+        if (lit >> i & 1 && LightAt(scene_.lights[l], p[i], &toLight, &tLight, &radiance)) {
+          const Vec3 towardsViewer = n[i].dot(rays[i].d) > 0 ? (-n[i]).eval() : n[i];
+          if (towardsViewer.dot(toLight.normalized()) > 0) {
+            wanted |= 1u << i;
+            own[i] = hits[i].leaf;
+          }
+        }
+        shadowRays.Add(Ray{p[i], toLight}, TRange{0, tLight});
+      }
+      if (!wanted) continue;
+      s.shadowRays += static_cast<uint64_t>(std::popcount(wanted));
+      uint32_t blocked = packets.Occluded(shadowRays, wanted, own, s.eval, s.packets);
+      for (uint32_t m = tree_.SurfaceCount() > 0 ? wanted & ~blocked : 0; m; m &= m - 1) {
+        const size_t i = static_cast<size_t>(std::countr_zero(m));
+        if (tree_.SurfaceOccluded(shadowRays.RayAt(i), shadowRays.tMax[i], own[i]))
+          blocked |= 1u << i;
+      }
+      for (uint32_t m = wanted; m; m &= m - 1) {
+        const size_t i = static_cast<size_t>(std::countr_zero(m));
+        const Ray ray = shadowRays.RayAt(i);
+        s.lightFactors[i * lights + l] =
+            blocked >> i & 1 ? BlockedFactor(p[i], hits[i], ray.d, shadowRays.tMax[i], s)
+                             : Vec3::Ones();
+        s.lightKnown[i * lights + l] = 1;
+      }
+    }
+  }
+  for (uint32_t m = lit; m; m &= m - 1) {
+    const size_t i = static_cast<size_t>(std::countr_zero(m));
+    const KnownShadows known{s.lightFactors.data() + i * lights, s.lightKnown.data() + i * lights};
+    out[i] = ShadeSurface(rays[i], hits[i], p[i], n[i], 0, 1.0, s, &known);
+  }
+}
+
 Vec3 Shader::ShadePlain(const Material& mat, const Ray& r, const Vec3& p, const Vec3& nOut,
-                        const Boundary& hit, int depth, double weight, TraceScratch& s) const {
+                        const Boundary& hit, int depth, double weight, TraceScratch& s,
+                        const KnownShadows* shadows) const {
   const bool back = nOut.dot(r.d) > 0;
   const Vec3 n = back ? (-nOut).eval() : nOut;  // towards the viewer
   const Vec3& kd = mat.diffuse;
@@ -322,7 +417,8 @@ Vec3 Shader::ShadePlain(const Material& mat, const Ray& r, const Vec3& p, const 
 
   // Local light: ambient, and per light the diffuse and the highlight.
   Vec3 c = scene_.ambient.cwiseProduct(kd);
-  for (const Light& light : scene_.lights) {
+  for (size_t index = 0; index < scene_.lights.size(); ++index) {
+    const Light& light = scene_.lights[index];
     Vec3 toLight, radiance;
     double tLight;
     if (!LightAt(light, p, &toLight, &tLight, &radiance)) continue;
@@ -341,7 +437,9 @@ Vec3 Shader::ShadePlain(const Material& mat, const Ray& r, const Vec3& p, const 
       lit += std::pow(nh, mat.shininess) * ks.cwiseProduct(radiance);
     }
     if (shadows_) {
-      const Vec3 f = ShadowFactor(p, hit, toLight, tLight, s);
+      const Vec3 f = shadows && shadows->known[index]
+                         ? shadows->factor[index]
+                         : ShadowFactor(p, hit, toLight, tLight, s);
       if (!(f.maxCoeff() > 0)) continue;
       if (f != Vec3::Ones()) lit = lit.cwiseProduct(f);
     }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "csg/packet/packet_tracer.h"
 #include "csg/tree.h"
 #include "render/scene.h"
 
@@ -15,10 +16,14 @@ namespace csgrt {
 // Reusable per-thread state: no allocation per ray once warmed up.
 struct TraceScratch {
   EvalScratch eval;
+  PacketScratch packets;
   SpanList spans;
   uint64_t primaryRays = 0;
   uint64_t shadowRays = 0;
   uint64_t secondaryRays = 0;  // reflected and refracted rays traced
+  // Shader::ShadePacket's shadow factors, lane by light.
+  std::vector<Vec3> lightFactors;
+  std::vector<uint8_t> lightKnown;
 };
 
 // The visible hit along r within [tmin, inf]: the first real surface boundary of the solid's
@@ -26,6 +31,12 @@ struct TraceScratch {
 // visible hit is that span's out boundary), or the closest surface (triangle) if nearer.
 // Computes no normal. Returns false on a miss.
 bool FindVisibleHit(const CsgTree& tree, const Ray& r, double tmin, TraceScratch& s, Boundary* hit);
+
+// FindVisibleHit on the lanes of a packet of rays, each from its tMin: bit i of the result and
+// hits[i] are what FindVisibleHit(tree, rays.RayAt(i), rays.tMin[i], s, &hits[i]) gives.
+uint32_t FindVisibleHits(const CsgTree& tree, const PacketTracer& packets,
+                         const simd::RayPacket& rays, uint32_t active, TraceScratch& s,
+                         Boundary* hits);
 
 // The visible hit of a secondary ray that starts exactly at a point on surface `from` (a
 // reflected or refracted ray, or one leg of a shadow ray through transparent blockers), with no
@@ -134,6 +145,11 @@ class Shader {
   Shader(const Scene& scene, const CsgTree& tree, const ShadeOptions& options);
   // Radiance at the visible hit of primary ray r, secondary rays included.
   Vec3 Shade(const Ray& r, const Boundary& hit, TraceScratch& s) const;
+  // Shade for up to kPacketLanes primary rays at once: out[i] = Shade(rays[i], hits[i], s) for
+  // each i < count whose bit is set in found (the others are left alone). The shadow rays
+  // towards each light from the lit hits are traced as one packet through packets.
+  void ShadePacket(const PacketTracer& packets, const Ray* rays, const Boundary* hits,
+                   uint32_t found, size_t count, Vec3* out, TraceScratch& s) const;
   // Radiance along primary ray r from tmin: Shade at its visible hit, the background on a miss.
   Vec3 Trace(const Ray& r, double tmin, TraceScratch& s) const;
   // The same for one light only, without ambient (the seed's linearity checks).
@@ -149,9 +165,21 @@ class Shader {
                     TraceScratch& s) const;
 
  private:
+  // Shadow factors already traced for one hit, by light index: factor[l] where known[l].
+  struct KnownShadows {
+    const Vec3* factor;
+    const uint8_t* known;
+  };
+  // ShadowFactor for a shadow ray the any-hit test found blocked.
+  Vec3 BlockedFactor(const Vec3& p, const Boundary& own, const Vec3& toLight, double tLight,
+                     TraceScratch& s) const;
   Vec3 ShadeAt(const Ray& r, const Boundary& hit, int depth, double weight, TraceScratch& s) const;
+  // ShadeAt at point p with outward normal nOut, the face seen from a side that is lit.
+  Vec3 ShadeSurface(const Ray& r, const Boundary& hit, const Vec3& p, const Vec3& nOut, int depth,
+                    double weight, TraceScratch& s, const KnownShadows* shadows) const;
   Vec3 ShadePlain(const Material& m, const Ray& r, const Vec3& p, const Vec3& nOut,
-                  const Boundary& hit, int depth, double weight, TraceScratch& s) const;
+                  const Boundary& hit, int depth, double weight, TraceScratch& s,
+                  const KnownShadows* shadows) const;
   Vec3 TraceFrom(const Ray& r, const Boundary& from, int depth, double weight,
                  TraceScratch& s) const;
   const Material& MaterialAt(int index) const;

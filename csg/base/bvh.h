@@ -29,6 +29,20 @@ class Bvh {
   template <class Visit>
   void Traverse(const Ray& r, TRange* range, Visit&& visit, double pad = 0) const;
 
+  // Query for several rays at once (a packet; up to 32): visits each item whose box at least one
+  // ray of `active` touches within its range [lo[i], hi[i]], as visit(index, mask of those rays),
+  // each item once, in no particular order. Per ray, the items are those Query reports.
+  template <class Visit>
+  void QueryLanes(const Ray* rays, const Vec3* invDirs, const double* lo, const double* hi,
+                  uint32_t active, Visit&& visit) const;
+  // The same walk for a nearest-hit search (Traverse's use): the children of each node are
+  // visited nearer box first (by the entry of the first ray of the mask that enters each), and
+  // every box is tested against the ranges as they are when it is reached, so a visitor that
+  // narrows hi[i] (through the pointer it was given) stops ray i's descent beyond its hit.
+  template <class Visit>
+  void TraverseLanes(const Ray* rays, const Vec3* invDirs, const double* lo, double* hi,
+                     uint32_t active, Visit&& visit) const;
+
   size_t NodeCount() const { return nodes_.size(); }
   // Levels from the root to the deepest leaf (at most 64 + log2 of the item count).
   size_t Depth() const { return depth_; }
@@ -97,6 +111,88 @@ void Bvh::Traverse(const Ray& r, TRange* range, Visit&& visit, double pad) const
     } else if (hr) {
       stack[sp++] = {right, ra};
     }
+  }
+}
+
+template <class Visit>
+void Bvh::QueryLanes(const Ray* rays, const Vec3* invDirs, const double* lo, const double* hi,
+                     uint32_t active, Visit&& visit) const {
+  if (!active) return;
+  for (uint32_t u : unbounded_) visit(u, active);
+  if (nodes_.empty()) return;
+  auto hits = [&](const Bounds3& b, uint32_t mask) {
+    uint32_t m = 0;
+    for (; mask; mask &= mask - 1) {
+      const int i = __builtin_ctz(mask);
+      if (b.IntersectP(rays[i], invDirs[i], TRange{lo[i], hi[i]}, nullptr, nullptr)) m |= 1u << i;
+    }
+    return m;
+  };
+  struct Entry {
+    uint32_t node, mask;
+  };
+  Entry stack[128];
+  int sp = 0;
+  const uint32_t root = hits(nodes_[0].bounds, active);
+  if (root) stack[sp++] = {0, root};
+  while (sp > 0) {
+    const Entry e = stack[--sp];
+    const Node& n = nodes_[e.node];
+    if (n.count > 0) {
+      for (uint32_t i = 0; i < n.count; ++i) visit(order_[n.first + i], e.mask);
+      continue;
+    }
+    const uint32_t left = e.node + 1, right = n.first;
+    const uint32_t ml = hits(nodes_[left].bounds, e.mask), mr = hits(nodes_[right].bounds, e.mask);
+    if (mr) stack[sp++] = {right, mr};
+    if (ml) stack[sp++] = {left, ml};
+  }
+}
+
+template <class Visit>
+void Bvh::TraverseLanes(const Ray* rays, const Vec3* invDirs, const double* lo, double* hi,
+                        uint32_t active, Visit&& visit) const {
+  if (!active) return;
+  for (uint32_t u : unbounded_) visit(u, active);
+  if (nodes_.empty()) return;
+  // The rays of mask that enter b within their ranges; *t, the entry of the lowest such ray.
+  auto hits = [&](const Bounds3& b, uint32_t mask, double* t) {
+    uint32_t m = 0;
+    for (; mask; mask &= mask - 1) {
+      const int i = __builtin_ctz(mask);
+      double t0, t1;
+      if (b.IntersectP(rays[i], invDirs[i], TRange{lo[i], hi[i]}, &t0, &t1)) {
+        if (!m) *t = t0;
+        m |= 1u << i;
+      }
+    }
+    return m;
+  };
+  struct Entry {
+    uint32_t node, mask;
+  };
+  Entry stack[128];
+  int sp = 0;
+  double t = 0;
+  const uint32_t root = hits(nodes_[0].bounds, active, &t);
+  if (root) stack[sp++] = {0, root};
+  while (sp > 0) {
+    const Entry e = stack[--sp];
+    const Node& n = nodes_[e.node];
+    if (n.count > 0) {
+      for (uint32_t i = 0; i < n.count; ++i) visit(order_[n.first + i], e.mask);
+      continue;
+    }
+    const uint32_t left = e.node + 1, right = n.first;
+    double tl = 0, tr = 0;
+    const uint32_t ml = hits(nodes_[left].bounds, e.mask, &tl);
+    const uint32_t mr = hits(nodes_[right].bounds, e.mask, &tr);
+    // Push the far child first so the near one is visited first.
+    const bool leftFirst = !mr || (ml && tl <= tr);
+    const Entry near = leftFirst ? Entry{left, ml} : Entry{right, mr};
+    const Entry far = leftFirst ? Entry{right, mr} : Entry{left, ml};
+    if (far.mask) stack[sp++] = far;
+    if (near.mask) stack[sp++] = near;
   }
 }
 

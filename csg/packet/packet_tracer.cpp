@@ -1,5 +1,6 @@
 #include "csg/packet/packet_tracer.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 
@@ -108,14 +109,6 @@ void PacketTracer::EvalLeaf(uint32_t leaf, const Lanes& L, const Windows& w, uin
 void PacketTracer::Eval(int32_t node, const Lanes& L, const Windows& w, uint32_t active,
                         LaneSpans& out, EvalScratch& s, PacketScratch& ps, size_t depth) const {
   const CsgTree::OpNode& n = tree_.nodes_[node];
-  if (CsgTree::UnionLike(n.kind) && n.bvh) {
-    // Each lane's own candidates: the scalar path.
-    ForEachLane(active, [&](size_t i) {
-      s.invDir = L.inv[i];
-      tree_.Eval(node, L.ray[i], L.Range(w, i), out[i], s, depth);
-    });
-    return;
-  }
   s.counters.nodesVisited += Count(active);
   ForEachLane(active, [&](size_t i) { out[i].clear(); });
   const uint32_t live = BoundsMask(n.bounds, L, w, active);
@@ -128,21 +121,24 @@ void PacketTracer::Eval(int32_t node, const Lanes& L, const Windows& w, uint32_t
 
     case NodeKind::kUnion:
     case NodeKind::kGroup: {
-      const size_t m = n.children.size();
-      LaneSpans* lists[64];
-      const bool onStack = m <= 64;
-      std::vector<LaneSpans*> many;
-      if (!onStack) many.resize(m);
-      LaneSpans** child = onStack ? lists : many.data();
-      for (size_t c = 0; c < m; ++c) {
-        child[c] = &ps.Push();
-        Eval(n.children[c], L, w, live, *child[c], s, ps, depth + 1);
-      }
+      // The candidates (all children, or the BVH's per lane), each evaluated over the range for
+      // its lanes, then each lane's non-empty lists united in candidate order.
+      std::vector<std::pair<uint32_t, uint32_t>>& cand = ps.Candidates(depth);
+      cand.clear();
+      if (n.bvh)
+        Candidates(n, L, w, live, cand);
+      else
+        for (uint32_t c = 0; c < n.children.size(); ++c) cand.emplace_back(c, live);
+      const size_t m = cand.size();
+      const size_t first = ps.top_;
+      for (size_t c = 0; c < m; ++c)
+        Eval(n.children[cand[c].first], L, w, cand[c].second, ps.Push(), s, ps, depth + 1);
       std::vector<const SpanList*>& ptrs = s.ListPtrs(depth);
       ForEachLane(live, [&](size_t i) {
         ptrs.clear();
         for (size_t c = 0; c < m; ++c)
-          if (!(*child[c])[i].empty()) ptrs.push_back(&(*child[c])[i]);
+          if (cand[c].second >> i & 1 && !(*ps.lists_[first + c])[i].empty())
+            ptrs.push_back(&(*ps.lists_[first + c])[i]);
         if (ptrs.size() == 1) {
           out[i] = *ptrs[0];
         } else if (ptrs.size() == 2) {
@@ -187,30 +183,67 @@ void PacketTracer::Eval(int32_t node, const Lanes& L, const Windows& w, uint32_t
   }
 }
 
+void PacketTracer::Candidates(const CsgTree::OpNode& n, const Lanes& L, const Windows& w,
+                              uint32_t active,
+                              std::vector<std::pair<uint32_t, uint32_t>>& cand) const {
+  n.bvh->QueryLanes(L.ray, L.inv, w.lo, w.hi, active,
+                    [&](uint32_t item, uint32_t mask) { cand.emplace_back(item, mask); });
+  // Query's order: ascending, so the merges' tie rules see each lane's children in the same
+  // order as the scalar path.
+  std::sort(cand.begin(), cand.end());
+}
+
 void PacketTracer::Subtract(int32_t node, const Lanes& L, uint32_t active, LaneSpans& out,
                             EvalScratch& s, PacketScratch& ps, size_t depth) const {
   const CsgTree::OpNode& n = tree_.nodes_[node];
-  uint32_t lanes = NonEmpty(out, active);
+  const uint32_t lanes = NonEmpty(out, active);
   if (!lanes) return;
-  if (n.bvh || n.children.size() - 1 > CsgTree::kSequentialSubtrahends) {
-    // Each lane's own candidates, or their union first: the scalar path.
+  std::vector<std::pair<uint32_t, uint32_t>>& cand = ps.Candidates(depth);
+  cand.clear();
+  uint32_t united = 0;  // lanes with more candidates than are subtracted one by one
+  if (n.bvh) {
+    Windows extent;
     ForEachLane(lanes, [&](size_t i) {
-      s.invDir = L.inv[i];
-      tree_.Subtract(n, L.ray[i], out[i], s, depth);
+      extent.lo[i] = out[i].front().in.t;
+      extent.hi[i] = out[i].back().out.t;
     });
-    return;
-  }
-  LaneSpans& child = ps.Push();
-  for (size_t c = 1; c < n.children.size(); ++c) {
-    lanes = NonEmpty(out, lanes);
-    if (!lanes) break;
-    Windows narrowed;
+    Candidates(n, L, extent, lanes, cand);
+    for (auto& c : cand) ++c.first;  // the BVH indexes the subtrahends from 0
+    uint32_t counts[kPacketLanes] = {};
+    for (const auto& c : cand) ForEachLane(c.second, [&](size_t i) { ++counts[i]; });
     ForEachLane(lanes, [&](size_t i) {
+      if (counts[i] > CsgTree::kSequentialSubtrahends) united |= 1u << i;
+    });
+  } else {
+    if (n.children.size() - 1 > CsgTree::kSequentialSubtrahends) united = lanes;
+    for (uint32_t c = 1; c < n.children.size(); ++c) cand.emplace_back(c, lanes);
+  }
+  // Those lanes unite their subtrahends first: the scalar path.
+  ForEachLane(united, [&](size_t i) {
+    s.invDir = L.inv[i];
+    tree_.Subtract(n, L.ray[i], out[i], s, depth);
+  });
+  if (lanes & ~united) SubtractEach(cand, node, L, lanes & ~united, out, s, ps, depth);
+}
+
+void PacketTracer::SubtractEach(const std::vector<std::pair<uint32_t, uint32_t>>& cand,
+                                int32_t node, const Lanes& L, uint32_t active, LaneSpans& out,
+                                EvalScratch& s, PacketScratch& ps, size_t depth) const {
+  const CsgTree::OpNode& n = tree_.nodes_[node];
+  LaneSpans& child = ps.Push();
+  uint32_t lanes = active;
+  for (const auto& [c, mask] : cand) {
+    // Subtrahends only inside what is left of the minuend.
+    lanes = NonEmpty(out, lanes);
+    const uint32_t these = lanes & mask;
+    if (!these) continue;
+    Windows narrowed;
+    ForEachLane(these, [&](size_t i) {
       narrowed.lo[i] = out[i].front().in.t;
       narrowed.hi[i] = out[i].back().out.t;
     });
-    Eval(n.children[c], L, narrowed, lanes, child, s, ps, depth + 1);
-    ForEachLane(lanes, [&](size_t i) {
+    Eval(n.children[c], L, narrowed, these, child, s, ps, depth + 1);
+    ForEachLane(these, [&](size_t i) {
       if (child[i].empty()) return;
       Difference(out[i], child[i], ps.tmp_);
       ++s.counters.merges;
@@ -224,14 +257,9 @@ uint32_t PacketTracer::FirstIn(int32_t node, const Lanes& L, const Windows& w, u
                                Boundary* b, EvalScratch& s, PacketScratch& ps, size_t depth) const {
   const CsgTree::OpNode& n = tree_.nodes_[node];
   uint32_t found = 0;
-  if (n.bvh && n.kind != NodeKind::kIntersection) {
-    // A near-first BVH walk, or the widening windows of a difference, per lane: the scalar path.
-    ForEachLane(active, [&](size_t i) {
-      s.invDir = L.inv[i];
-      if (tree_.FirstIn(node, L.ray[i], L.Range(w, i), &b[i], s, depth)) found |= 1u << i;
-    });
-    return found;
-  }
+  if (n.bvh && CsgTree::UnionLike(n.kind)) return UnionFirstIn(n, L, w, active, b, s, ps, depth);
+  if (n.bvh && n.kind == NodeKind::kDifference)
+    return DifferenceFirstIn(node, L, w, active, b, s, ps, depth);
   switch (n.kind) {
     case NodeKind::kPrimitive: {
       s.counters.nodesVisited += Count(active);
@@ -306,6 +334,93 @@ uint32_t PacketTracer::FirstIn(int32_t node, const Lanes& L, const Windows& w, u
       return found;
     }
   }
+  return found;
+}
+
+uint32_t PacketTracer::UnionFirstIn(const CsgTree::OpNode& n, const Lanes& L, const Windows& w,
+                                    uint32_t active, Boundary* b, EvalScratch& s,
+                                    PacketScratch& ps, size_t depth) const {
+  s.counters.nodesVisited += Count(active);
+  const uint32_t live = BoundsMask(n.bounds, L, w, active);
+  s.counters.boundsCulled += Count(active & ~live);
+  // Each lane keeps its earliest first in; on a tie the child first in the children's order.
+  // Each child is read up to the lane's best hit so far, included (the next double up): the
+  // order of the visits changes the work, not the answer.
+  uint32_t found = 0;
+  uint32_t best[kPacketLanes];
+  Windows window = w;
+  Boundary cb[kPacketLanes];
+  n.bvh->TraverseLanes(L.ray, L.inv, window.lo, window.hi, live, [&](uint32_t c, uint32_t mask) {
+    const uint32_t f = FirstIn(n.children[c], L, window, mask, cb, s, ps, depth + 1);
+    ForEachLane(f, [&](size_t i) {
+      if ((found >> i & 1) && !(cb[i].t < b[i].t || (cb[i].t == b[i].t && c < best[i]))) return;
+      b[i] = cb[i];
+      best[i] = c;
+      found |= 1u << i;
+      window.hi[i] = std::nextafter(cb[i].t, kInf);
+    });
+  });
+  return found;
+}
+
+uint32_t PacketTracer::DifferenceFirstIn(int32_t node, const Lanes& L, const Windows& w,
+                                         uint32_t active, Boundary* b, EvalScratch& s,
+                                         PacketScratch& ps, size_t depth) const {
+  // The scalar FirstIn's windows, lane by lane in lockstep: each lane subtracts within a window
+  // from its minuend's entry, widened fourfold until it holds a hit.
+  const CsgTree::OpNode& n = tree_.nodes_[node];
+  s.counters.nodesVisited += Count(active);
+  const uint32_t live = BoundsMask(n.bounds, L, w, active);
+  s.counters.boundsCulled += Count(active & ~live);
+  if (!live) return 0;
+  LaneSpans& minuend = ps.Push();
+  LaneSpans& out = ps.Push();
+  Eval(n.children[0], L, w, live, minuend, s, ps, depth + 1);
+  uint32_t open = NonEmpty(minuend, live), found = 0;
+  double hi[kPacketLanes], step[kPacketLanes], start[kPacketLanes], end[kPacketLanes];
+  ForEachLane(open, [&](size_t i) {
+    const double lo = minuend[i].front().in.t;
+    hi[i] = minuend[i].back().out.t;
+    step[i] = (hi[i] - lo) * CsgTree::kFirstWindowFraction;
+    if (!(step[i] > 0)) step[i] = kInf;  // an extent of a few subnormals: one window
+    start[i] = w.lo[i];
+    end[i] = lo;
+  });
+  while (open) {
+    uint32_t last = 0;
+    ForEachLane(open, [&](size_t i) {
+      end[i] += step[i];
+      if (!(end[i] < hi[i])) last |= 1u << i;
+      out[i] = minuend[i];
+      out[i].Clip(TRange{start[i], last >> i & 1 ? w.hi[i] : end[i]});
+    });
+    Subtract(node, L, open, out, s, ps, depth);
+    ForEachLane(open, [&](size_t i) {
+      const uint32_t bit = 1u << i;
+      if (!out[i].empty()) {
+        if (out[i].front().in.t == start[i] && start[i] > w.lo[i]) {
+          // The result starts exactly where the window does: its real boundary there was
+          // clipped away. Evaluate from the range's start instead (rare: a measure-zero t).
+          out[i] = minuend[i];
+          if (!(last & bit)) out[i].Clip(TRange{w.lo[i], end[i]});
+          s.invDir = L.inv[i];
+          tree_.Subtract(n, L.ray[i], out[i], s, depth);
+        }
+        b[i] = out[i].front().in;
+        found |= bit;
+        open &= ~bit;
+        return;
+      }
+      if (last & bit) {
+        open &= ~bit;
+        return;
+      }
+      ++s.counters.windowRetries;
+      start[i] = end[i];
+      step[i] *= 4;
+    });
+  }
+  ps.Pop(2);
   return found;
 }
 

@@ -11,7 +11,9 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "csg/tree.h"
@@ -36,7 +38,14 @@ class PacketScratch {
 
  private:
   friend class PacketTracer;
+  // A BVH's candidates for the packet at one recursion depth: (child, mask of lanes).
+  std::vector<std::pair<uint32_t, uint32_t>>& Candidates(size_t depth) {
+    while (candidates_.size() <= depth) candidates_.emplace_back();
+    return candidates_[depth];
+  }
   std::vector<std::unique_ptr<LaneSpans>> lists_;
+  // A deque: growing it while an outer level holds a reference must not move that one.
+  std::deque<std::vector<std::pair<uint32_t, uint32_t>>> candidates_;
   size_t top_ = 0;
   simd::RayPacket objectRays_;  // a leaf's active lanes in its object space
   simd::PacketSpans leafSpans_;
@@ -73,6 +82,18 @@ class PacketTracer {
             EvalScratch& s, PacketScratch& ps, size_t depth) const;
   void Subtract(int32_t node, const Lanes& L, uint32_t active, LaneSpans& out, EvalScratch& s,
                 PacketScratch& ps, size_t depth) const;
+  // Subtracts the subtrahends cand lists (child index, lanes), in order, one at a time.
+  void SubtractEach(const std::vector<std::pair<uint32_t, uint32_t>>& cand, int32_t node,
+                    const Lanes& L, uint32_t active, LaneSpans& out, EvalScratch& s,
+                    PacketScratch& ps, size_t depth) const;
+  // The BVH candidates of node n for the lanes, within windows w, ascending, into cand.
+  void Candidates(const CsgTree::OpNode& n, const Lanes& L, const Windows& w, uint32_t active,
+                  std::vector<std::pair<uint32_t, uint32_t>>& cand) const;
+  uint32_t UnionFirstIn(const CsgTree::OpNode& n, const Lanes& L, const Windows& w,
+                        uint32_t active, Boundary* b, EvalScratch& s, PacketScratch& ps,
+                        size_t depth) const;
+  uint32_t DifferenceFirstIn(int32_t node, const Lanes& L, const Windows& w, uint32_t active,
+                             Boundary* b, EvalScratch& s, PacketScratch& ps, size_t depth) const;
   uint32_t FirstIn(int32_t node, const Lanes& L, const Windows& w, uint32_t active, Boundary* b,
                    EvalScratch& s, PacketScratch& ps, size_t depth) const;
 

@@ -235,8 +235,17 @@ void ApplyToSettings(const RenderCommandOptions& o, const Scene& scene, RenderMo
   s->weight = o.weightGiven ? o.weight : -1;
 }
 
+// CPU time of this process's threads so far (user and system): the render phase's CPU, which
+// other processes (the image writer loading OpenImageIO) do not inflate.
+double ProcessCpuSeconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  auto seconds = [](const timeval& t) { return t.tv_sec + t.tv_usec * 1e-6; };
+  return seconds(u.ru_utime) + seconds(u.ru_stime);
+}
+
 void PrintStats(const Scene& scene, const CsgTree& tree, const RenderSettings& settings,
-                const RenderStats& rs, const double phase[5], long writerPeakKb) {
+                const RenderStats& rs, const double phase[6], long writerPeakKb) {
   const CompileStats& c = tree.Stats();
   const double total = phase[0] + phase[1] + phase[2] + phase[3];
   const uint64_t rays = rs.primaryRays + rs.shadowRays;
@@ -287,10 +296,10 @@ void PrintStats(const Scene& scene, const CsgTree& tree, const RenderSettings& s
   if (settings.mode == RenderMode::kDistance && !settings.rawDistance)
     std::fprintf(stderr, "depth range  %.17g,%.17g\n", rs.depthNear, rs.depthFar);
   std::fprintf(stderr,
-               "time         load %.3f s, compile %.3f s, render %.3f s (%.2f Mrays/s), write "
-               "%.3f s (%.3f s of it waiting for the image module), total %.3f s\n",
-               phase[0], phase[1], phase[2], phase[2] > 0 ? rays / phase[2] * 1e-6 : 0.0, phase[3],
-               phase[4], total);
+               "time         load %.3f s, compile %.3f s, render %.3f s (%.2f Mrays/s; %.3f s of "
+               "CPU), write %.3f s (%.3f s of it waiting for the image module), total %.3f s\n",
+               phase[0], phase[1], phase[2], phase[2] > 0 ? rays / phase[2] * 1e-6 : 0.0, phase[5],
+               phase[3], phase[4], total);
   rusage self{};
   ::getrusage(RUSAGE_SELF, &self);
   if (writerPeakKb > 0)
@@ -432,6 +441,7 @@ int RenderImage(const RenderCommandOptions& o, RenderMode mode, OpenScadView vie
     CheckSceneWarnings(o.sceneOptions, scene, root ? stderr : nullptr);
   const CsgTree tree = CompileSceneTree(scene);
   const auto t2 = Clock::now();
+  const double cpuAtRender = ProcessCpuSeconds();
   if (o.shadeBack) scene.shadeBack = true;
   // OpenSCAD's camera options, for any scene; an OpenSCAD model's lights follow its camera.
   if (OpenScadViewFor(o, scene, &view))
@@ -525,6 +535,7 @@ int RenderImage(const RenderCommandOptions& o, RenderMode mode, OpenScadView vie
       img = renderer.Render(&rs);
   }
   const auto t3 = Clock::now();
+  const double renderCpu = ProcessCpuSeconds() - cpuAtRender;
   if (rs.unweightedPixels > 0)
     std::fprintf(stderr,
                  "csgrt render: warning: filter %s is narrower than the samples' spacing: %llu "
@@ -575,8 +586,8 @@ int RenderImage(const RenderCommandOptions& o, RenderMode mode, OpenScadView vie
     }
   }
   if (o.stats && out) {
-    const double phase[5] = {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3), Seconds(t3, t4),
-                             waitedForModule};
+    const double phase[6] = {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3), Seconds(t3, t4),
+                             waitedForModule, renderCpu};
     if (visualizeGrid) {  // the grid view's rays, so the totals and the ray rate are its own
       rs.samplesPerPixel = gridView.samplesPerPixel;
       rs.primaryRays = gridView.primaryRays;

@@ -16,7 +16,11 @@ for), measured around the process; peak memory is the maximum resident set size 
 The kernel columns compare the ray-tracing phases alone, from each renderer's own statistics in
 the same runs: csgrt's render phase (`--stats`: "render S s") against POV-Ray's Trace Time (its
 "Trace Time: ... (S seconds)" line). csgrt's wait for its image module (OpenImageIO's load, run
-beside parsing and rendering) is shown beside the whole-run times: it differs by machine.
+beside parsing and rendering) is shown beside the whole-run times: it differs by machine. The
+kernel CPU columns compare the same phases in CPU seconds (csgrt's "render ... S s of CPU",
+POV-Ray's "with S CPU-seconds total" under its Trace Time): on a machine with few cores the
+image writer's load of OpenImageIO takes a core during csgrt's render phase (one render thread
+waits for it), which the wall-clock kernel ratio counts against csgrt and the CPU ratio does not.
 """
 import argparse
 import datetime
@@ -132,6 +136,7 @@ def main():
                  "+WT%d" % args.threads, "-A", "+Q9", "-D", "+FN"]
         c_times, c_rss, c_mrays, p_times, p_rss = [], [], [], [], []
         c_render, c_wait, p_trace = [], [], []
+        c_render_cpu, p_trace_cpu = [], []
         for run in range(args.runs):
             wall, rss, err = timed(c_cmd)
             c_times.append(wall)
@@ -145,6 +150,9 @@ def main():
                 c_mrays.append((int(m.group(1)) + int(m.group(2))) / float(r.group(1)) * 1e-6)
             if r:
                 c_render.append(float(r.group(1)))
+            rc = re.search(r"render [0-9.]+ s \([0-9.]+ Mrays/s; ([0-9.]+) s of CPU\)", err)
+            if rc:
+                c_render_cpu.append(float(rc.group(1)))
             w = re.search(r"\(([0-9.]+) s of it waiting for the image module\)", err)
             if w:
                 c_wait.append(float(w.group(1)))
@@ -154,6 +162,9 @@ def main():
             t = re.search(r"Trace Time:.*\(([0-9.]+) seconds\)", p_err)
             if t:
                 p_trace.append(float(t.group(1)))
+            tc = re.search(r"Trace Time:.*\n.*with ([0-9.]+) CPU-seconds total", p_err)
+            if tc:
+                p_trace_cpu.append(float(tc.group(1)))
             sys.stderr.write("%-26s run %d/%d: csgrt %.3f s, POV-Ray %.3f s\n" %
                              (name, run + 1, args.runs, c_times[-1], p_times[-1]))
         c = statistics.median(c_times)
@@ -161,8 +172,11 @@ def main():
         nan = float("nan")
         kc = statistics.median(c_render) if c_render else nan
         kp = statistics.median(p_trace) if p_trace else nan
+        kcc = statistics.median(c_render_cpu) if c_render_cpu else nan
+        kpc = statistics.median(p_trace_cpu) if p_trace_cpu else nan
         rows.append(dict(scene=name, prims=prims, csgrt=c, povray=p, ratio=p / c,
                          k_csgrt=kc, k_povray=kp, k_ratio=kp / kc if kc > 0 else nan,
+                         kc_csgrt=kcc, kc_povray=kpc, kc_ratio=kpc / kcc if kcc > 0 else nan,
                          wait=statistics.median(c_wait) if c_wait else nan,
                          mrays=statistics.median(c_mrays) if c_mrays else float("nan"),
                          c_rss=max(c_rss), p_rss=max(p_rss), c_min=min(c_times),
@@ -171,15 +185,16 @@ def main():
 
     lines = [
         "| scene | primitives | csgrt s | POV-Ray s | ratio | csgrt render s | POV-Ray trace s "
-        "| kernel ratio | image module wait s | csgrt Mrays/s | csgrt peak MB | POV-Ray peak MB |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| kernel ratio | csgrt render CPU s | POV-Ray trace CPU s | kernel CPU ratio "
+        "| image module wait s | csgrt Mrays/s | csgrt peak MB | POV-Ray peak MB |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
-        lines.append("| %s | %d | %.3f | %.3f | %.1fx | %.3f | %.3f | %.1fx | %.3f | %.1f | %.0f "
-                     "| %.0f |" %
+        lines.append("| %s | %d | %.3f | %.3f | %.1fx | %.3f | %.3f | %.1fx | %.3f | %.3f | %.1fx "
+                     "| %.3f | %.1f | %.0f | %.0f |" %
                      (r["scene"], r["prims"], r["csgrt"], r["povray"], r["ratio"], r["k_csgrt"],
-                      r["k_povray"], r["k_ratio"], r["wait"], r["mrays"], r["c_rss"],
-                      r["p_rss"]))
+                      r["k_povray"], r["k_ratio"], r["kc_csgrt"], r["kc_povray"], r["kc_ratio"],
+                      r["wait"], r["mrays"], r["c_rss"], r["p_rss"]))
     table = "\n".join(lines)
 
     byname = {r["scene"]: r for r in rows}
@@ -241,7 +256,9 @@ def main():
             f.write(table + "\n\n")
             f.write("Times are whole runs (start-up, parsing, rendering, writing the PNG), as a "
                     "user waits for them. Mrays/s is csgrt's render phase (primary + shadow "
-                    "rays); the kernel ratio is POV-Ray's trace time over csgrt's render phase. "
+                    "rays); the kernel ratio is POV-Ray's trace time over csgrt's render phase, "
+                    "the kernel CPU ratio the same in CPU seconds (csgrt's renderer process "
+                    "during its render phase; POV-Ray's CPU-seconds of its trace). "
                     "Peak memory is the maximum resident set size (/usr/bin/time -v; for csgrt the "
                     "sum of its two processes' peaks, renderer and image writer, from --stats)."
                     "\n\n")
