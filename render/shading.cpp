@@ -267,8 +267,8 @@ Vec3 Shader::ShadowFactor(const Vec3& p, const Boundary& own, const Vec3& toLigh
   return BlockedFactor(p, own, toLight, tLight, s);
 }
 
-Vec3 Shader::BlockedFactor(const Vec3& p, const Boundary& own, const Vec3& toLight,
-                           double tLight, TraceScratch& s) const {
+Vec3 Shader::BlockedFactor(const Vec3& p, const Boundary& own, const Vec3& toLight, double tLight,
+                           TraceScratch& s) const {
   if (mit_ || !transparentBlockers_) return Vec3::Zero();
   // Walk the blockers one by one, each leg starting exactly on the last one's surface.
   const bool point = tLight < kInf;
@@ -437,9 +437,8 @@ Vec3 Shader::ShadePlain(const Material& mat, const Ray& r, const Vec3& p, const 
       lit += std::pow(nh, mat.shininess) * ks.cwiseProduct(radiance);
     }
     if (shadows_) {
-      const Vec3 f = shadows && shadows->known[index]
-                         ? shadows->factor[index]
-                         : ShadowFactor(p, hit, toLight, tLight, s);
+      const Vec3 f = shadows && shadows->known[index] ? shadows->factor[index]
+                                                      : ShadowFactor(p, hit, toLight, tLight, s);
       if (!(f.maxCoeff() > 0)) continue;
       if (f != Vec3::Ones()) lit = lit.cwiseProduct(f);
     }

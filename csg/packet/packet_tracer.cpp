@@ -338,8 +338,8 @@ uint32_t PacketTracer::FirstIn(int32_t node, const Lanes& L, const Windows& w, u
 }
 
 uint32_t PacketTracer::UnionFirstIn(const CsgTree::OpNode& n, const Lanes& L, const Windows& w,
-                                    uint32_t active, Boundary* b, EvalScratch& s,
-                                    PacketScratch& ps, size_t depth) const {
+                                    uint32_t active, Boundary* b, EvalScratch& s, PacketScratch& ps,
+                                    size_t depth) const {
   s.counters.nodesVisited += Count(active);
   const uint32_t live = BoundsMask(n.bounds, L, w, active);
   s.counters.boundsCulled += Count(active & ~live);

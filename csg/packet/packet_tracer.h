@@ -89,9 +89,8 @@ class PacketTracer {
   // The BVH candidates of node n for the lanes, within windows w, ascending, into cand.
   void Candidates(const CsgTree::OpNode& n, const Lanes& L, const Windows& w, uint32_t active,
                   std::vector<std::pair<uint32_t, uint32_t>>& cand) const;
-  uint32_t UnionFirstIn(const CsgTree::OpNode& n, const Lanes& L, const Windows& w,
-                        uint32_t active, Boundary* b, EvalScratch& s, PacketScratch& ps,
-                        size_t depth) const;
+  uint32_t UnionFirstIn(const CsgTree::OpNode& n, const Lanes& L, const Windows& w, uint32_t active,
+                        Boundary* b, EvalScratch& s, PacketScratch& ps, size_t depth) const;
   uint32_t DifferenceFirstIn(int32_t node, const Lanes& L, const Windows& w, uint32_t active,
                              Boundary* b, EvalScratch& s, PacketScratch& ps, size_t depth) const;
   uint32_t FirstIn(int32_t node, const Lanes& L, const Windows& w, uint32_t active, Boundary* b,

@@ -332,18 +332,6 @@ bool ConeSpans(const Cone& cone, const RayPacket& rays, PacketSpans& out) {
 }
 const char* DispatchedTargetName() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }
 
-void RayPacket::Add(const Ray& r, TRange range) {
-  const size_t i = count++;
-  ox[i] = r.o.x();
-  oy[i] = r.o.y();
-  oz[i] = r.o.z();
-  dx[i] = r.d.x();
-  dy[i] = r.d.y();
-  dz[i] = r.d.z();
-  tMin[i] = range.min;
-  tMax[i] = range.max;
-}
-
 void PacketSpans::SpansAt(size_t i, const RayPacket& rays, uint32_t leaf, SpanList& out) const {
   out.clear();
   if (!((hitMask >> i) & 1)) return;

@@ -33,7 +33,17 @@ struct alignas(64) RayPacket {
 
   void Clear() { count = 0; }
   // Appends a ray (count < kPacketRays).
-  void Add(const Ray& r, TRange range);
+  void Add(const Ray& r, TRange range) {
+    const size_t i = count++;
+    ox[i] = r.o.x();
+    oy[i] = r.o.y();
+    oz[i] = r.o.z();
+    dx[i] = r.d.x();
+    dy[i] = r.d.y();
+    dz[i] = r.d.z();
+    tMin[i] = range.min;
+    tMax[i] = range.max;
+  }
   Ray RayAt(size_t i) const { return Ray{Vec3(ox[i], oy[i], oz[i]), Vec3(dx[i], dy[i], dz[i])}; }
   TRange RangeAt(size_t i) const { return TRange{tMin[i], tMax[i]}; }
 };

@@ -586,8 +586,8 @@ int RenderImage(const RenderCommandOptions& o, RenderMode mode, OpenScadView vie
     }
   }
   if (o.stats && out) {
-    const double phase[6] = {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3), Seconds(t3, t4),
-                             waitedForModule, renderCpu};
+    const double phase[6] = {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3),
+                             Seconds(t3, t4), waitedForModule, renderCpu};
     if (visualizeGrid) {  // the grid view's rays, so the totals and the ray rate are its own
       rs.samplesPerPixel = gridView.samplesPerPixel;
       rs.primaryRays = gridView.primaryRays;
