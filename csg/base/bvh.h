@@ -29,19 +29,19 @@ class Bvh {
   template <class Visit>
   void Traverse(const Ray& r, TRange* range, Visit&& visit, double pad = 0) const;
 
-  // Query for several rays at once (a packet; up to 32): visits each item whose box at least one
-  // ray of `active` touches within its range [lo[i], hi[i]], as visit(index, mask of those rays),
-  // each item once, in no particular order. Per ray, the items are those Query reports.
-  template <class Visit>
-  void QueryLanes(const Ray* rays, const Vec3* invDirs, const double* lo, const double* hi,
-                  uint32_t active, Visit&& visit) const;
+  // Query for several rays at once (a packet of up to 32): visits each item whose box at least
+  // one ray of `active` touches, as visit(index, mask of those rays), each item once, in no
+  // particular order. hits(box, mask, &t) gives the rays of mask that meet box (and t, the entry
+  // of the lowest of them): per ray, Bounds3::IntersectP on its range, so that each ray's items
+  // are those Query reports for it.
+  template <class Hits, class Visit>
+  void QueryLanes(uint32_t active, Hits&& hits, Visit&& visit) const;
   // The same walk for a nearest-hit search (Traverse's use): the children of each node are
-  // visited nearer box first (by the entry of the first ray of the mask that enters each), and
-  // every box is tested against the ranges as they are when it is reached, so a visitor that
-  // narrows hi[i] (through the pointer it was given) stops ray i's descent beyond its hit.
-  template <class Visit>
-  void TraverseLanes(const Ray* rays, const Vec3* invDirs, const double* lo, double* hi,
-                     uint32_t active, Visit&& visit) const;
+  // visited nearer box first (by the entry of the lowest ray of the mask that meets each), and
+  // each box is tested when it is reached, so a visitor that narrows the ranges hits reads stops
+  // a ray's descent beyond its best hit.
+  template <class Hits, class Visit>
+  void TraverseLanes(uint32_t active, Hits&& hits, Visit&& visit) const;
 
   size_t NodeCount() const { return nodes_.size(); }
   // Levels from the root to the deepest leaf (at most 64 + log2 of the item count).
@@ -114,26 +114,18 @@ void Bvh::Traverse(const Ray& r, TRange* range, Visit&& visit, double pad) const
   }
 }
 
-template <class Visit>
-void Bvh::QueryLanes(const Ray* rays, const Vec3* invDirs, const double* lo, const double* hi,
-                     uint32_t active, Visit&& visit) const {
+template <class Hits, class Visit>
+void Bvh::QueryLanes(uint32_t active, Hits&& hits, Visit&& visit) const {
   if (!active) return;
   for (uint32_t u : unbounded_) visit(u, active);
   if (nodes_.empty()) return;
-  auto hits = [&](const Bounds3& b, uint32_t mask) {
-    uint32_t m = 0;
-    for (; mask; mask &= mask - 1) {
-      const int i = __builtin_ctz(mask);
-      if (b.IntersectP(rays[i], invDirs[i], TRange{lo[i], hi[i]}, nullptr, nullptr)) m |= 1u << i;
-    }
-    return m;
-  };
   struct Entry {
     uint32_t node, mask;
   };
   Entry stack[128];
   int sp = 0;
-  const uint32_t root = hits(nodes_[0].bounds, active);
+  double t;
+  const uint32_t root = hits(nodes_[0].bounds, active, &t);
   if (root) stack[sp++] = {0, root};
   while (sp > 0) {
     const Entry e = stack[--sp];
@@ -143,31 +135,18 @@ void Bvh::QueryLanes(const Ray* rays, const Vec3* invDirs, const double* lo, con
       continue;
     }
     const uint32_t left = e.node + 1, right = n.first;
-    const uint32_t ml = hits(nodes_[left].bounds, e.mask), mr = hits(nodes_[right].bounds, e.mask);
+    const uint32_t ml = hits(nodes_[left].bounds, e.mask, &t);
+    const uint32_t mr = hits(nodes_[right].bounds, e.mask, &t);
     if (mr) stack[sp++] = {right, mr};
     if (ml) stack[sp++] = {left, ml};
   }
 }
 
-template <class Visit>
-void Bvh::TraverseLanes(const Ray* rays, const Vec3* invDirs, const double* lo, double* hi,
-                        uint32_t active, Visit&& visit) const {
+template <class Hits, class Visit>
+void Bvh::TraverseLanes(uint32_t active, Hits&& hits, Visit&& visit) const {
   if (!active) return;
   for (uint32_t u : unbounded_) visit(u, active);
   if (nodes_.empty()) return;
-  // The rays of mask that enter b within their ranges; *t, the entry of the lowest such ray.
-  auto hits = [&](const Bounds3& b, uint32_t mask, double* t) {
-    uint32_t m = 0;
-    for (; mask; mask &= mask - 1) {
-      const int i = __builtin_ctz(mask);
-      double t0, t1;
-      if (b.IntersectP(rays[i], invDirs[i], TRange{lo[i], hi[i]}, &t0, &t1)) {
-        if (!m) *t = t0;
-        m |= 1u << i;
-      }
-    }
-    return m;
-  };
   struct Entry {
     uint32_t node, mask;
   };

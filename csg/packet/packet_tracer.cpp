@@ -41,7 +41,18 @@ uint32_t NonEmpty(const LaneSpans& l, uint32_t mask) {
 struct PacketTracer::Lanes {
   Ray ray[kPacketLanes];
   Vec3 inv[kPacketLanes];
+  simd::LaneRays soa;  // the same rays by component, for the SIMD slab tests
   TRange Range(const Windows& w, size_t i) const { return TRange{w.lo[i], w.hi[i]}; }
+  void Set(size_t i, const Ray& r) {
+    ray[i] = r;
+    inv[i] = r.d.cwiseInverse();
+    soa.ox[i] = r.o.x();
+    soa.oy[i] = r.o.y();
+    soa.oz[i] = r.o.z();
+    soa.ix[i] = inv[i].x();
+    soa.iy[i] = inv[i].y();
+    soa.iz[i] = inv[i].z();
+  }
 };
 
 PacketTracer::PacketTracer(const CsgTree& tree) : tree_(tree) {
@@ -61,11 +72,7 @@ PacketTracer::PacketTracer(const CsgTree& tree) : tree_(tree) {
 
 uint32_t PacketTracer::BoundsMask(const Bounds3& b, const Lanes& L, const Windows& w,
                                   uint32_t active) const {
-  uint32_t m = 0;
-  ForEachLane(active, [&](size_t i) {
-    if (b.IntersectP(L.ray[i], L.inv[i], L.Range(w, i), nullptr, nullptr)) m |= 1u << i;
-  });
-  return m;
+  return simd::BoxHits(b, L.soa, w.lo, w.hi, active);
 }
 
 void PacketTracer::EvalLeaf(uint32_t leaf, const Lanes& L, const Windows& w, uint32_t active,
@@ -186,8 +193,12 @@ void PacketTracer::Eval(int32_t node, const Lanes& L, const Windows& w, uint32_t
 void PacketTracer::Candidates(const CsgTree::OpNode& n, const Lanes& L, const Windows& w,
                               uint32_t active,
                               std::vector<std::pair<uint32_t, uint32_t>>& cand) const {
-  n.bvh->QueryLanes(L.ray, L.inv, w.lo, w.hi, active,
-                    [&](uint32_t item, uint32_t mask) { cand.emplace_back(item, mask); });
+  n.bvh->QueryLanes(
+      active,
+      [&](const Bounds3& box, uint32_t mask, double*) {
+        return simd::BoxHits(box, L.soa, w.lo, w.hi, mask);
+      },
+      [&](uint32_t item, uint32_t mask) { cand.emplace_back(item, mask); });
   // Query's order: ascending, so the merges' tie rules see each lane's children in the same
   // order as the scalar path.
   std::sort(cand.begin(), cand.end());
@@ -350,7 +361,13 @@ uint32_t PacketTracer::UnionFirstIn(const CsgTree::OpNode& n, const Lanes& L, co
   uint32_t best[kPacketLanes];
   Windows window = w;
   Boundary cb[kPacketLanes];
-  n.bvh->TraverseLanes(L.ray, L.inv, window.lo, window.hi, live, [&](uint32_t c, uint32_t mask) {
+  auto hits = [&](const Bounds3& box, uint32_t mask, double* t) {
+    double enter[kPacketLanes];
+    const uint32_t m = simd::BoxHits(box, L.soa, window.lo, window.hi, mask, enter);
+    if (m) *t = enter[std::countr_zero(m)];
+    return m;
+  };
+  n.bvh->TraverseLanes(live, hits, [&](uint32_t c, uint32_t mask) {
     const uint32_t f = FirstIn(n.children[c], L, window, mask, cb, s, ps, depth + 1);
     ForEachLane(f, [&](size_t i) {
       if ((found >> i & 1) && !(cb[i].t < b[i].t || (cb[i].t == b[i].t && c < best[i]))) return;
@@ -434,13 +451,12 @@ uint32_t PacketTracer::FirstHit(const simd::RayPacket& rays, uint32_t active, Bo
   Windows w;
   uint32_t lanes = 0;
   ForEachLane(active, [&](size_t i) {
-    L.ray[i] = rays.RayAt(i);
+    L.Set(i, rays.RayAt(i));
     w.lo[i] = rays.tMin[i];
     w.hi[i] = rays.tMax[i];
     const TRange range = L.Range(w, i);
     if (!L.ray[i].IsValid() || std::isnan(range.min) || std::isnan(range.max) || range.Empty())
       return;
-    L.inv[i] = L.ray[i].d.cwiseInverse();
     lanes |= 1u << i;
   });
   const CsgTree::OpNode& n = tree_.nodes_[root];
@@ -491,10 +507,9 @@ uint32_t PacketTracer::Occluded(const simd::RayPacket& rays, uint32_t active,
   double h[kPacketLanes];
   uint32_t lanes = 0;
   ForEachLane(active, [&](size_t i) {
-    L.ray[i] = rays.RayAt(i);
+    L.Set(i, rays.RayAt(i));
     const double tLight = rays.tMax[i];
     if (!L.ray[i].IsValid() || !(tLight > 0)) return;
-    L.inv[i] = L.ray[i].d.cwiseInverse();
     h[i] = tree_.ShadowHalfWidth(L.ray[i]);
     w.lo[i] = -h[i];
     w.hi[i] = tLight;

@@ -69,9 +69,9 @@ class PacketTracer {
  private:
   // The lanes' rays as the scalar code sees them, and their reciprocal directions.
   struct Lanes;
-  // A t-window per lane.
+  // A t-window per lane (every lane holds a number: the SIMD slab tests read them all).
   struct Windows {
-    double lo[kPacketLanes], hi[kPacketLanes];
+    double lo[kPacketLanes] = {}, hi[kPacketLanes] = {};
   };
   enum class LeafKind : uint8_t { kScalar, kSphere, kBox, kCone };
 

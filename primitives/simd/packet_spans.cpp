@@ -305,6 +305,37 @@ void ConeSpans(const Cone& cone, const RayPacket& rays, PacketSpans& out) {
   out.hitMask = hits;
 }
 
+// Bounds3::IntersectP (pad 0) on every lane: the same products, the same selects (a comparison
+// with a NaN is false in both), the same widening factors.
+uint32_t BoxHits(const Bounds3& box, const LaneRays& rays, const double* tLo, const double* tHi,
+                 uint32_t active, double* tEnter) {
+  const D d;
+  const size_t n = hn::Lanes(d);
+  const V zero = hn::Zero(d);
+  const V shrink = hn::Set(d, 1 - 2 * Gamma(3)), grow = hn::Set(d, 1 + 2 * Gamma(3));
+  const double* const o[3] = {rays.ox, rays.oy, rays.oz};
+  const double* const inv[3] = {rays.ix, rays.iy, rays.iz};
+  uint32_t hits = 0;
+  for (size_t i = 0; i < kPacketRays; i += n) {
+    if (!((active >> i) & ((1u << n) - 1))) continue;
+    V a = hn::LoadU(d, tLo + i), b = hn::LoadU(d, tHi + i);  // the callers' arrays: any alignment
+    for (int k = 0; k < 3; ++k) {
+      const V ok = hn::Load(d, o[k] + i), ik = hn::Load(d, inv[k] + i);
+      const V lo = hn::Mul(hn::Sub(hn::Set(d, box.lo[k]), ok), ik);
+      const V hi = hn::Mul(hn::Sub(hn::Set(d, box.hi[k]), ok), ik);
+      const M swap = hn::Gt(lo, hi);
+      V tNear = hn::IfThenElse(swap, hi, lo), tFar = hn::IfThenElse(swap, lo, hi);
+      tNear = hn::Mul(tNear, hn::IfThenElse(hn::Gt(tNear, zero), shrink, grow));
+      tFar = hn::Mul(tFar, hn::IfThenElse(hn::Gt(tFar, zero), grow, shrink));
+      a = hn::IfThenElse(hn::Gt(tNear, a), tNear, a);
+      b = hn::IfThenElse(hn::Lt(tFar, b), tFar, b);
+    }
+    if (tEnter) hn::StoreU(a, d, tEnter + i);
+    hits |= MaskBits(d, hn::Not(hn::Gt(a, b)), i);
+  }
+  return hits & active;
+}
+
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
 
 }  // namespace HWY_NAMESPACE
@@ -318,6 +349,12 @@ HWY_EXPORT(SphereSpans);
 HWY_EXPORT(BoxSpans);
 HWY_EXPORT(ConeSpans);
 HWY_EXPORT(TargetName);
+HWY_EXPORT(BoxHits);
+
+uint32_t BoxHits(const Bounds3& box, const LaneRays& rays, const double* tLo, const double* tHi,
+                 uint32_t active, double* tEnter) {
+  return HWY_DYNAMIC_DISPATCH(BoxHits)(box, rays, tLo, tHi, active, tEnter);
+}
 
 void SphereSpans(const Sphere& sphere, const RayPacket& rays, PacketSpans& out) {
   HWY_DYNAMIC_DISPATCH(SphereSpans)(sphere, rays, out);

@@ -69,6 +69,19 @@ void BoxSpans(const Box& box, const RayPacket& rays, PacketSpans& out);
 // Cylinders and frusta; false (out untouched) for a cone with an apex, which stays scalar.
 bool ConeSpans(const Cone& cone, const RayPacket& rays, PacketSpans& out);
 
+// Rays by lane (any lane may be unused) with their reciprocal directions: the slab tests'
+// input. Unused lanes must hold numbers (any), not uninitialised memory.
+struct alignas(64) LaneRays {
+  double ox[kPacketRays] = {}, oy[kPacketRays] = {}, oz[kPacketRays] = {};
+  double ix[kPacketRays] = {}, iy[kPacketRays] = {}, iz[kPacketRays] = {};
+};
+// Bit i set when lane i of active meets box within [tLo[i], tHi[i]]: Bounds3::IntersectP(ray i,
+// its reciprocal direction, that range) with pad 0, bit for bit (the same products, selects and
+// widening). tEnter (optional) receives each hit lane's entry t (IntersectP's t0). tLo and tHi
+// must hold numbers in every lane.
+uint32_t BoxHits(const Bounds3& box, const LaneRays& rays, const double* tLo, const double* tHi,
+                 uint32_t active, double* tEnter = nullptr);
+
 // The name of the target the dispatcher runs ("AVX3", "AVX2", "SSE4", ...).
 const char* DispatchedTargetName();
 

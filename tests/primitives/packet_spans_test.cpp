@@ -195,6 +195,53 @@ TEST_P(PacketSpansTest, BoxDegenerateRaysEqualTheScalarOnes) {
   ExpectSameSpans(b, cases, BoxSpans);
 }
 
+TEST_P(PacketSpansTest, BoxHitsEqualTheScalarSlabTest) {
+  // The packet slab test against Bounds3::IntersectP lane by lane: the answer and the entry t,
+  // on boxes from tiny to far, rays of every kind, partial masks.
+  const Bounds3 boxes[] = {Bounds3(Vec3(-1, -1, -1), Vec3(1, 1, 1)),
+                           Bounds3(Vec3(1e3, -2e3, 5), Vec3(1e3 + 1e-2, -2e3 + 2e-2, 5.01)),
+                           Bounds3(Vec3(0, 0, 0), Vec3(0, 1, 1)),  // flat
+                           Bounds3(Vec3(-kInf, -1, -1), Vec3(kInf, 1, 1))};
+  uint64_t seed = 11;
+  size_t hits = 0, failures = 0;
+  for (const Bounds3& box : boxes) {
+    const std::vector<Case> cases = RandomCases(Vec3(0, 0, 0), 2, seed++);
+    for (size_t first = 0; first + kPacketRays <= cases.size(); first += kPacketRays) {
+      LaneRays rays;
+      double lo[kPacketRays], hi[kPacketRays], enter[kPacketRays];
+      for (size_t i = 0; i < kPacketRays; ++i) {
+        const Case& c = cases[first + i];
+        const Vec3 inv = c.ray.d.cwiseInverse();
+        rays.ox[i] = c.ray.o.x();
+        rays.oy[i] = c.ray.o.y();
+        rays.oz[i] = c.ray.o.z();
+        rays.ix[i] = inv.x();
+        rays.iy[i] = inv.y();
+        rays.iz[i] = inv.z();
+        lo[i] = c.range.min;
+        hi[i] = c.range.max;
+      }
+      const uint32_t active = first % 3 == 0 ? 0xa5c3u : 0xffffu;
+      const uint32_t got = BoxHits(box, rays, lo, hi, active, enter);
+      for (size_t i = 0; i < kPacketRays; ++i) {
+        const Case& c = cases[first + i];
+        double t0 = 0, t1 = 0;
+        const bool want =
+            (active >> i & 1) && box.IntersectP(c.ray, c.ray.d.cwiseInverse(), c.range, &t0, &t1);
+        hits += want;
+        const bool same =
+            want == ((got >> i & 1) != 0) && (!want || std::memcmp(&t0, &enter[i], sizeof t0) == 0);
+        if (!same && ++failures <= 5)
+          ADD_FAILURE() << box.ToString() << ": ray " << ToString(c.ray.o) << " + t "
+                        << ToString(c.ray.d) << " lane " << i << " scalar " << want << " at " << t0
+                        << ", packet " << (got >> i & 1) << " at " << enter[i];
+      }
+    }
+  }
+  EXPECT_EQ(failures, 0u);
+  EXPECT_GT(hits, 10000u);
+}
+
 HWY_TARGET_INSTANTIATE_TEST_SUITE_P(PacketSpansTest);
 
 }  // namespace
