@@ -70,17 +70,6 @@ struct RotateExtrude::Trace {
 
   double R(double u) const { return std::sqrt(m * m + a * u * u); }
 
-  // u at the trace's point (r, z) (which must lie on it): from z, or from r with z's sign when
-  // that is better conditioned (a nearly horizontal ray, far from its fold at u = 0).
-  double UAt(double r, double z) const {
-    const double uz = (z - z0) / dz;
-    if (a > 0 && a * std::abs(uz) > r * std::abs(dz)) {
-      const double ur = std::sqrt(std::max(0.0, (r - m) * (r + m)) / a);
-      return std::copysign(ur, uz);
-    }
-    return uz;
-  }
-
   // The crossing u of the trace with the edge's line, refined from the estimate u by Newton
   // steps on the trace's distance to the line in whichever of r or z the edge is steeper in
   // (F(u) = R(u) - r_edge(z(u)) or z(u) - z_edge(R(u))). The estimate carries the roundings of
@@ -145,47 +134,65 @@ struct RotateExtrude::Trace {
       // r, so a ray along the axis sees a profile's axis edge from inside the half-plane.
       const bool pa = ga > 0, pb = gb > 0;
       const double dr = rb - ra, dzE = zb - za;
-      // g(lambda) = G(a + lambda (b - a)) = A2 lambda^2 + A1 lambda + A0.
-      const double A2 = dz2 * dr * dr - a * dzE * dzE;
-      const double A1 = 2 * (dz2 * ra * dr - a * wa * dzE);
-      const double A0 = ga;
+      // The crossings are solved in u, not in the edge parameter: on the edge's line
+      // dzE R(u) = c0 + c1 u, squared a quadratic whose discriminant is 4 dzE^2 K with
+      // K = a (c0 - dzE m)(c0 + dzE m) + c1^2 m^2 in factored form. (In the edge parameter the
+      // discriminant is the difference of two terms of size a w^2 that agree but for a dz^2
+      // term: a nearly horizontal ray, dz ~ 1e-17, lost its crossings to that cancellation.)
+      // A root is on the trace when c0 + c1 u has dzE's sign (R >= 0), on the edge when its
+      // parameter is in [0, 1]; the vertices' sides decide how many are taken (one or an even
+      // count), so the crossing count stays even.
+      double us[2];
+      int nu = 0;
+      if (dzE == 0) {
+        us[nu++] = wa / dz;  // a horizontal edge: where the trace reaches its height
+      } else {
+        const double c0 = dzE * ra - dr * wa, c1 = dr * dz;
+        const double au = dzE * dzE * a - c1 * c1, bh = -c0 * c1;
+        const double cu = (dzE * m - c0) * (dzE * m + c0);
+        const double K = a * (c0 - dzE * m) * (c0 + dzE * m) + c1 * c1 * m * m;
+        if (K >= 0) {
+          const double sq = std::abs(dzE) * std::sqrt(K);
+          if (au == 0) {
+            if (bh != 0) us[nu++] = -cu / (2 * bh);
+          } else {
+            const double q = -(bh + std::copysign(sq, bh));
+            us[nu++] = q / au;
+            us[nu++] = q != 0 ? cu / q : us[0];
+          }
+        }
+        // Drop the roots on the mirrored branch (R < 0), beyond rounding.
+        int kept = 0;
+        for (int k = 0; k < nu; ++k) {
+          const double rhs = c0 + c1 * us[k];
+          if (rhs * dzE >= -1e-12 * (std::abs(c0) + std::abs(c1 * us[k])) * std::abs(dzE))
+            us[kept++] = us[k];
+        }
+        nu = kept;
+      }
+      // Each root's edge parameter, from whichever of r or z the edge is steeper in.
+      auto lambdaOf = [&](double u) {
+        return std::abs(dzE) >= std::abs(dr) ? (dz * u - wa) / dzE : (R(u) - ra) / dr;
+      };
+      auto outside = [](double x) { return x < 0 ? -x : (x > 1 ? x - 1 : 0); };
       double roots[2];
       int n = 0;
-      const double disc = A1 * A1 - 4 * A2 * A0;
-      auto stable = [&](double* r0, double* r1) {
-        if (A2 == 0) {
-          *r0 = *r1 = -A0 / A1;
-          return;
-        }
-        const double sq = std::sqrt(std::max(0.0, disc));
-        const double q = -0.5 * (A1 + std::copysign(sq, A1));
-        *r0 = q / A2;
-        *r1 = q != 0 ? A0 / q : *r0;
-        if (*r0 > *r1) std::swap(*r0, *r1);
-      };
       if (pa != pb) {
-        // Exactly one crossing in [0, 1]: the root nearest the interval, clamped into it.
-        double r0, r1;
-        if (A2 == 0 && A1 == 0) continue;
-        stable(&r0, &r1);
-        auto dist = [](double x) { return x < 0 ? -x : (x > 1 ? x - 1 : 0); };
-        double x = dist(r0) <= dist(r1) ? r0 : r1;
-        if (!std::isfinite(x)) x = ga / (ga - gb);
-        roots[n++] = std::clamp(x, 0.0, 1.0);
+        // Exactly one crossing: the root nearest the edge.
+        if (nu == 0) continue;
+        double best = us[0];
+        if (nu == 2 && outside(lambdaOf(us[1])) < outside(lambdaOf(us[0]))) best = us[1];
+        roots[n++] = best;
       } else {
-        // Zero or two: two when the parabola turns inside (0, 1) to the other side.
-        if (A2 == 0 || !(disc > 0) || (pa ? !(A2 > 0) : !(A2 < 0))) continue;
-        const double le = -A1 / (2 * A2);
-        if (!(le > 0 && le < 1)) continue;
-        double r0, r1;
-        stable(&r0, &r1);
-        roots[n++] = std::clamp(r0, 0.0, 1.0);
-        roots[n++] = std::clamp(r1, 0.0, 1.0);
+        // Zero or two: two when both roots lie on the edge.
+        if (nu != 2 || us[0] == us[1]) continue;
+        const double l0 = lambdaOf(us[0]), l1 = lambdaOf(us[1]);
+        if (!(l0 >= 0 && l0 <= 1 && l1 >= 0 && l1 <= 1)) continue;
+        roots[n++] = us[0];
+        roots[n++] = us[1];
       }
-      for (int k = 0; k < n; ++k) {
-        const double r = ra + roots[k] * dr, z = za + roots[k] * dzE;
-        crossings.emplace_back(Polish(UAt(std::max(r, 0.0), z), ra, za, dr, dzE), first + i);
-      }
+      for (int k = 0; k < n; ++k)
+        crossings.emplace_back(Polish(roots[k], ra, za, dr, dzE), first + i);
     }
     std::sort(crossings.begin(), crossings.end());
     for (size_t i = 0; i + 1 < crossings.size(); i += 2)
@@ -340,8 +347,15 @@ void RotateExtrude::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList&
   if (!bounds_.IntersectP(ray, range, &bt0, &bt1)) return;
   const Vec3& o = ray.o;
   const Vec3& d = ray.d;
-  const double a = d.x() * d.x() + d.y() * d.y();
-  const double s0 = a > 0 ? -(o.x() * d.x() + o.y() * d.y()) / a : 0;
+  double a = d.x() * d.x() + d.y() * d.y();
+  // A ray whose distance from the axis changes by less than a few roundings across the box
+  // (a vertical ray with a direction component of 1e-17, say) is traced as vertical from the
+  // box's middle: its closest approach to the axis may lie 1e17 away, where u = t - s0 would
+  // keep no digits of t.
+  const double reach = std::max(bounds_.hi.cwiseAbs().maxCoeff(), bounds_.lo.cwiseAbs().maxCoeff());
+  const bool vertical = std::sqrt(a) * (bt1 - bt0) <= 4 * kMachineEpsilon * reach;
+  if (vertical) a = 0;
+  const double s0 = vertical ? 0.5 * (bt0 + bt1) : -(o.x() * d.x() + o.y() * d.y()) / a;
   const Vec3 p0 = o + s0 * d;
   const Trace trace{&profile_, std::hypot(p0.x(), p0.y()), a, p0.z(), d.z()};
   SpanList& rev = full_ ? out : tRevolved;

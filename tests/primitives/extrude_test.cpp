@@ -484,6 +484,39 @@ TEST(RotateExtrude, EdgeCases) {
   EXPECT_TRUE(CheckSolidPrimitive(half, 93, 2000));
 }
 
+// Rays perpendicular to a wedge's end plane whose direction carries a rounding (a component of
+// 1e-17 where the true one is 0, as a transform leaves it): nearly horizontal rays lost their
+// crossings to a cancelled discriminant, nearly vertical ones their closest approach to the axis
+// 1e17 away. Each is checked against Contains along the ray.
+TEST(RotateExtrude, NearlyAxisAlignedRaysThroughAWedge) {
+  for (const double angle : {60.0, 90.0, 270.0}) {
+    for (const Profile2D& profile :
+         {Profile2D::Rectangle(Vec2(1, 0), Vec2(2, 1)), Profile2D::Circle(Vec2(1.5, 0.5), 0.4)}) {
+      const RotateExtrude wedge(profile, angle);
+      const double s = std::sin(angle * kPi / 180), c = std::cos(angle * kPi / 180);
+      const Vec3 endNormal(-s, c, 0);
+      const Vec3 inside =
+          1.5 * Vec3(std::cos((angle - 10) * kPi / 180), std::sin((angle - 10) * kPi / 180), 0) +
+          Vec3(0, 0, 0.5);
+      ASSERT_TRUE(wedge.Contains(inside));
+      for (const Vec3& d :
+           {Vec3(endNormal + Vec3(0, 0, 1e-17)), Vec3(-endNormal - Vec3(0, 0, 3e-17)),
+            Vec3(1e-17, 0, 1), Vec3(0, -3e-17, -1)}) {
+        const Ray r{inside - 6 * d, d};
+        const SpanList spans = Shoot(wedge, r);
+        ASSERT_FALSE(spans.empty()) << angle << " " << ToString(d);
+        for (int k = 0; k < 240; ++k) {
+          const double t = 12 * (k + 0.5) / 240;
+          bool in = false;
+          for (const Span& sp : spans) in = in || (sp.in.t < t && t < sp.out.t);
+          EXPECT_EQ(in, wedge.Contains(r.At(t)))
+              << angle << " " << ToString(d) << " t " << t << " " << spans.ToString();
+        }
+      }
+    }
+  }
+}
+
 TEST(RotateExtrude, ConstructorValidates) {
   EXPECT_THROW(RotateExtrude(Profile2D::Rectangle(Vec2(-1, 0), Vec2(1, 1))), std::invalid_argument);
   EXPECT_THROW(RotateExtrude(Square(1, 2), 0), std::invalid_argument);
