@@ -42,6 +42,8 @@ class RotateExtrude final : public Primitive {
   // The profile as revolved: mirrored to x >= 0 when it was given on the x <= 0 side.
   const Profile2D& profile() const { return profile_; }
   double angle() const { return angle_; }
+  // Whether the profile was given on the x <= 0 side (and is revolved from -x).
+  bool mirrored() const { return mirrored_; }
 
   struct Trace;  // the ray's (r, z) curve, for the leaf crossings
 

@@ -520,6 +520,60 @@ bool Profile2D::ConvexPolygonRing(std::vector<Vec2>* out, std::string* why) cons
   return true;
 }
 
+namespace {
+
+// The subtree under node n as a profile of its own.
+std::shared_ptr<const Data> SubtreeData(const Data& d, uint32_t n) {
+  const Data::Node& node = d.nodes[n];
+  if (node.op == Data::kLeaf) {
+    const Data::Leaf& l = d.leaves[node.leaf];
+    return LeafData(l.kind, std::vector<ProfileElement>(d.elements.begin() + l.first,
+                                                        d.elements.begin() + l.first + l.count));
+  }
+  std::vector<std::shared_ptr<const Data>> parts;
+  for (uint32_t c : node.children) parts.push_back(SubtreeData(d, c));
+  return std::make_shared<Data>(Combine(node.op, parts));
+}
+
+void CollectUnionParts(const Data& d, uint32_t n, std::vector<uint32_t>& out) {
+  const Data::Node& node = d.nodes[n];
+  if (node.op != Data::kUnion) {
+    out.push_back(n);
+    return;
+  }
+  for (uint32_t c : node.children) CollectUnionParts(d, c, out);
+}
+
+}  // namespace
+
+Profile2D::Op Profile2D::TopOp() const {
+  switch (data_->nodes.back().op) {
+    case Data::kUnion:
+      return Op::kUnion;
+    case Data::kIntersection:
+      return Op::kIntersection;
+    case Data::kDifference:
+      return Op::kDifference;
+    default:
+      return Op::kLeaf;
+  }
+}
+
+std::vector<Profile2D> Profile2D::Operands() const {
+  std::vector<Profile2D> out;
+  for (uint32_t c : data_->nodes.back().children) out.push_back(Profile2D(SubtreeData(*data_, c)));
+  return out;
+}
+
+std::vector<Profile2D> Profile2D::UnionParts() const {
+  std::vector<uint32_t> nodes;
+  CollectUnionParts(*data_, uint32_t(data_->nodes.size() - 1), nodes);
+  if (nodes.size() == 1) return {*this};
+  std::vector<Profile2D> out;
+  for (uint32_t n : nodes) out.push_back(Profile2D(SubtreeData(*data_, n)));
+  return out;
+}
+
 bool Profile2D::LeafContains(uint32_t leaf, const Vec2& p) const {
   return LeafContainsImpl(*data_, leaf, p);
 }

@@ -98,6 +98,14 @@ class Profile2D {
   // When the region is one polygon leaf with one closed, convex path wound once: its vertices,
   // counter-clockwise, collinear ones dropped (true). Otherwise false, with a reason in *why.
   bool ConvexPolygonRing(std::vector<Vec2>* ring, std::string* why) const;
+  // The tree's top: a leaf, or a boolean whose operands (sub-profiles, in order) Operands gives
+  // (empty for a leaf). With UnionParts (the operands of nested unions at the top, flattened;
+  // the profile itself when its top is not a union) a caller can compute the region by other
+  // means, e.g. as polygons.
+  enum class Op { kLeaf, kUnion, kIntersection, kDifference };
+  Op TopOp() const;
+  std::vector<Profile2D> Operands() const;
+  std::vector<Profile2D> UnionParts() const;
   // Point membership of one leaf alone (its even-odd fill, or its ellipse).
   bool LeafContains(uint32_t leaf, const Vec2& p) const;
   // Raw spans of one leaf along a line (face = element id, no flip bit).

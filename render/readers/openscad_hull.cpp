@@ -14,9 +14,13 @@
 #include "csg/reference/mesh_boolean.h"
 #include "primitives/box.h"
 #include "primitives/convex_support.h"
+#include "primitives/linear_extrude.h"
 #include "primitives/mesh.h"
+#include "primitives/profile/profile_rings.h"
+#include "primitives/rotate_extrude.h"
 #include "primitives/tessellate.h"
 #include "render/readers/scene_builder.h"
+#include "render/readers/shapes2d/profile_region.h"
 
 namespace csgrt {
 
@@ -27,6 +31,9 @@ constexpr size_t kMaxSumPieces = 4096;
 // The tessellation level for exact solids without a support function (20 * 4^4 triangles for
 // round ones).
 constexpr int kHullTessellationLevel = 4;
+// The sides of an ellipse in a profile's boolean: as many as an extrusion's ellipse has at
+// that level.
+constexpr int kProfileEllipseSides = 8 << kHullTessellationLevel;
 
 // One part of a child: a primitive under its transform, or (primitive null) a difference or
 // intersection evaluated into a closed world-space mesh.
@@ -35,6 +42,9 @@ struct Part {
   Transform worldFromObject;
   SourceLoc origin;
   PolyMesh mesh;
+  // A deviation (object units) the primitive stands for beyond its own tessellation's: an
+  // extrusion of one part of a profile's region computed as polygons.
+  double extraDeviation = 0;
 };
 
 std::string Number(double v) {
@@ -43,9 +53,67 @@ std::string Number(double v) {
   return buf;
 }
 
+// The same extrusion of another profile.
+std::shared_ptr<const Primitive> Reextruded(const Primitive& p, const Profile2D& profile) {
+  if (const auto* le = dynamic_cast<const LinearExtrude*>(&p))
+    return std::make_shared<LinearExtrude>(profile, le->height(), le->z0() != 0, le->scale(),
+                                           le->twist());
+  const auto& re = dynamic_cast<const RotateExtrude&>(p);
+  // The profile as given (RotateExtrude keeps it mirrored to x >= 0), so the wedge starts where
+  // the original's does.
+  Mat2 flip = Mat2::Identity();
+  flip(0, 0) = -1;
+  return std::make_shared<RotateExtrude>(
+      re.mirrored() ? profile.Transformed(flip, Vec2::Zero()) : profile, re.angle());
+}
+
+// Whether the extrusions' own tessellation takes the profile: one ellipse, or one polygon whose
+// paths neither cross nor touch.
+bool TessellatedAsIs(const Profile2D& profile) {
+  if (profile.LeafCount() != 1) return false;
+  if (profile.Element(0).kind == ProfileElement::kEllipse) return true;
+  ProfileRings rings;
+  std::string why;
+  return PolygonProfileRings(profile, &rings, &why);
+}
+
+// An extrusion whose profile its tessellation does not take (a 2-D boolean, a self-intersecting
+// polygon) as extrusions of parts whose union is the solid: the union's operands (the extrusion
+// of a union is the union of the extrusions), and for an operand that is a difference, an
+// intersection or a self-intersecting polygon, the connected parts of its region computed as
+// polygons (shapes2d/profile_region.h), carrying that computation's deviation. Anything else:
+// the part itself.
+std::vector<Part> ExtrusionParts(const Part& p) {
+  const Profile2D* profile = nullptr;
+  double sectionStretch = 1;  // the largest scale of a linear_extrude's cross-sections
+  if (const auto* le = dynamic_cast<const LinearExtrude*>(p.primitive.get())) {
+    profile = &le->profile();
+    sectionStretch = std::max({1.0, le->scale().x(), le->scale().y()});
+  } else if (const auto* re = dynamic_cast<const RotateExtrude*>(p.primitive.get())) {
+    profile = &re->profile();
+  }
+  if (!profile || TessellatedAsIs(*profile)) return {p};
+  std::vector<Part> out;
+  for (const Profile2D& operand : profile->UnionParts()) {
+    if (TessellatedAsIs(operand)) {
+      out.push_back({Reextruded(*p.primitive, operand), p.worldFromObject, p.origin, {}, 0});
+      continue;
+    }
+    const ProfileRegion region = ProfileRegionParts(operand, kProfileEllipseSides);
+    for (const auto& paths : region.parts)
+      out.push_back({Reextruded(*p.primitive, Profile2D::Polygon(paths)),
+                     p.worldFromObject,
+                     p.origin,
+                     {},
+                     region.deviation * sectionStretch});
+  }
+  return out;
+}
+
 // A primitive's closed mesh in world space (exact for boxes and meshes), and its deviation from
-// the primitive in world units.
-PolyMesh WorldMesh(const Primitive& p, const Transform& worldFromObject, double* deviation) {
+// the primitive in world units (with `extra`, object units, added to its tessellation's).
+PolyMesh WorldMesh(const Primitive& p, const Transform& worldFromObject, double* deviation,
+                   double extra = 0) {
   Tessellation t;
   if (const auto* mesh = dynamic_cast<const Mesh*>(&p))
     t.mesh = mesh->polymesh();  // as it is, open or closed (a hull needs only its vertices)
@@ -56,7 +124,7 @@ PolyMesh WorldMesh(const Primitive& p, const Transform& worldFromObject, double*
     for (auto& tri : t.mesh.triangles) std::swap(tri[1], tri[2]);
   // The transform stretches distances by at most its largest singular value.
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(worldFromObject.Matrix().topLeftCorner<3, 3>());
-  *deviation = t.deviation * svd.singularValues()(0);
+  *deviation = (t.deviation + extra) * svd.singularValues()(0);
   return std::move(t.mesh);
 }
 
@@ -65,9 +133,16 @@ MeshCsg SubtreeCsg(const Node& n, const Transform& parent, double* deviation) {
   const Transform t = parent * n.transform;
   MeshCsg out;
   if (n.kind == NodeKind::kPrimitive) {
-    double d = 0;
-    out.leaf = WorldMesh(*n.primitive, t, &d);
-    *deviation = std::max(*deviation, d);
+    const std::vector<Part> parts = ExtrusionParts({n.primitive, t, n.origin, {}, 0});
+    for (const Part& part : parts) {
+      double d = 0;
+      MeshCsg leaf;
+      leaf.leaf = WorldMesh(*part.primitive, t, &d, part.extraDeviation);
+      *deviation = std::max(*deviation, d);
+      if (parts.size() == 1) return leaf;
+      out.children.push_back(std::move(leaf));
+    }
+    out.op = MeshCsg::Op::kUnion;  // an extrusion split into parts
     return out;
   }
   out.op = n.kind == NodeKind::kDifference     ? MeshCsg::Op::kDifference
@@ -85,7 +160,40 @@ void Flatten(const Node& n, const Transform& parent, std::vector<Part>& out, con
   const Transform t = parent * n.transform;
   const SourceLoc& origin = n.origin.file.empty() ? where : n.origin;
   if (n.kind == NodeKind::kPrimitive) {
-    out.push_back({n.primitive, t, origin, {}});
+    const Part part{n.primitive, t, origin, {}, 0};
+    if (faceted) {
+      out.push_back(part);
+      return;
+    }
+    std::vector<Part> parts;
+    try {
+      parts = ExtrusionParts(part);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(origin, std::string(op) + "() of this " + n.primitive->Name() +
+                                   " is not available: its profile's region " + e.what());
+    }
+    if (parts.size() == 1 && parts[0].primitive == n.primitive) {
+      out.push_back(part);
+      return;
+    }
+    // A split extrusion enters by its parts' meshes, with one warning for the largest deviation.
+    double largest = 0;
+    for (const Part& p : parts) {
+      double deviation = 0;
+      Part meshed{nullptr, Transform(), origin, {}, 0};
+      try {
+        meshed.mesh = WorldMesh(*p.primitive, t, &deviation, p.extraDeviation);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(origin, std::string(op) + "() of this " + n.primitive->Name() +
+                                     " is not available: " + e.what());
+      }
+      largest = std::max(largest, deviation);
+      if (!meshed.mesh.triangles.empty()) out.push_back(std::move(meshed));
+    }
+    if (largest > 0)
+      builder.Warn(origin, std::string(op) + "(): the " + n.primitive->Name() +
+                               " is hulled through its tessellation (deviation " + Number(largest) +
+                               ")");
     return;
   }
   if (n.kind == NodeKind::kUnion || n.kind == NodeKind::kGroup) {
@@ -93,7 +201,7 @@ void Flatten(const Node& n, const Transform& parent, std::vector<Part>& out, con
     return;
   }
   double deviation = 0;
-  Part part{nullptr, Transform(), origin, {}};
+  Part part{nullptr, Transform(), origin, {}, 0};
   try {
     part.mesh = EvaluateMeshCsg(SubtreeCsg(n, parent, &deviation));
   } catch (const std::exception& e) {
@@ -133,7 +241,7 @@ PolyMesh MeshOf(const Part& p, bool faceted, const char* op, SceneBuilder& build
   double deviation = 0;
   PolyMesh m;
   try {
-    m = WorldMesh(prim, p.worldFromObject, &deviation);
+    m = WorldMesh(prim, p.worldFromObject, &deviation, p.extraDeviation);
   } catch (const std::invalid_argument& e) {
     throw InputError(
         p.origin, std::string(op) + "() of this " + prim.Name() + " is not available: " + e.what());

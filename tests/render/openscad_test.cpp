@@ -496,8 +496,8 @@ TEST_F(WithOpenScad, ScadErrorsAreReported) {
         << e.what();
   }
   // A node csgrt refuses survives the conversion and is named, with the .csg's line.
-  std::ofstream(Path("sum.scad")) << "cube(1);\nminkowski() { linear_extrude(1) union() { "
-                                     "square(2); translate([1, 1]) square(2); } sphere(1); }\n";
+  std::ofstream(Path("sum.scad"))
+      << "cube(1);\nminkowski() { linear_extrude(1, scale = [0, 1]) square(2); sphere(1); }\n";
   try {
     LoadOpenScadScadFile(Path("sum.scad"));
     ADD_FAILURE() << "no error";
