@@ -63,12 +63,19 @@ thread_local SpanList tRevolved, tH0, tH1, tWedge;
 
 }  // namespace
 
-// The ray's trace in the (r, z) half-plane: r(u)^2 = m^2 + a u^2, z(u) = z0 + dz u.
+// The ray's trace in the (r, z) half-plane, u = t - (the reference point's t):
+// r(u)^2 = q^2 + 2 b u + a u^2 = m^2 + a (u + b / a)^2 and z(u) = z0 + dz u. The reference is the
+// ray's closest approach to the axis (b = 0, q = m) when that lies near where the ray crosses
+// the box, else the nearer end of that crossing: a nearly vertical ray's closest approach may
+// lie 1e17 away, where u = t - s0 would keep no digits of t.
 struct RotateExtrude::Trace {
   const Profile2D* profile;
   double m, a, z0, dz;
+  double q, b;  // the distance from the axis at u = 0, and half the slope of r^2 there
 
-  double R(double u) const { return std::sqrt(m * m + a * u * u); }
+  double R(double u) const {
+    return std::sqrt(b == 0 ? m * m + a * u * u : std::max(0.0, q * q + u * (2 * b + a * u)));
+  }
 
   // The crossing u of the trace with the edge's line, refined from the estimate u by Newton
   // steps on the trace's distance to the line in whichever of r or z the edge is steeper in
@@ -81,7 +88,7 @@ struct RotateExtrude::Trace {
     const double k = byZ ? dr / dzE : dzE / dr;
     auto f = [&](double x, double* slope) {
       const double r = R(x), z = z0 + dz * x;
-      const double dR = r > 0 ? a * x / r : 0;
+      const double dR = r > 0 ? (a * x + b) / r : 0;
       if (byZ) {
         *slope = dR - k * dz;
         return r - (ra + k * (z - za));
@@ -120,23 +127,32 @@ struct RotateExtrude::Trace {
         const double r = ra + lambda * (rb - ra);
         const double h2 = (r - m) * (r + m);
         if (!(h2 > 0)) continue;
-        const double h = std::sqrt(h2 / a);
-        crossings.emplace_back(-h, first + i);
-        crossings.emplace_back(h, first + i);
+        if (b == 0) {
+          const double h = std::sqrt(h2 / a);
+          crossings.emplace_back(-h, first + i);
+          crossings.emplace_back(h, first + i);
+          continue;
+        }
+        // a u^2 + 2 b u + q^2 - r^2 = 0, whose discriminant is 4 a h2 (a m^2 = a q^2 - b^2).
+        const double qq = -(b + std::copysign(std::sqrt(a * h2), b));
+        crossings.emplace_back(qq / a, first + i);
+        crossings.emplace_back((q - r) * (q + r) / qq, first + i);
         continue;
       }
-      // G(r, z) = dz^2 (r - m)(r + m) - a (z - z0)^2 is positive right of the branch (larger r).
+      // G(r, z) = dz^2 (r - q)(r + q) - 2 b dz (z - z0) - a (z - z0)^2 is positive right of the
+      // branch (larger r).
       const double dz2 = dz * dz;
       const double wa = za - z0, wb = zb - z0;
-      const double ga = dz2 * (ra - m) * (ra + m) - a * wa * wa;
-      const double gb = dz2 * (rb - m) * (rb + m) - a * wb * wb;
+      const double ga = dz2 * (ra - q) * (ra + q) - (2 * b * dz + a * wa) * wa;
+      const double gb = dz2 * (rb - q) * (rb + q) - (2 * b * dz + a * wb) * wb;
       // A vertex on the branch counts as left of it: the branch is shifted symbolically to larger
       // r, so a ray along the axis sees a profile's axis edge from inside the half-plane.
       const bool pa = ga > 0, pb = gb > 0;
       const double dr = rb - ra, dzE = zb - za;
       // The crossings are solved in u, not in the edge parameter: on the edge's line
       // dzE R(u) = c0 + c1 u, squared a quadratic whose discriminant is 4 dzE^2 K with
-      // K = a (c0 - dzE m)(c0 + dzE m) + c1^2 m^2 in factored form. (In the edge parameter the
+      // K = a (c0 - dzE m)(c0 + dzE m) - 2 b c0 c1 + c1^2 q^2 in factored form. (In the edge
+      // parameter the
       // discriminant is the difference of two terms of size a w^2 that agree but for a dz^2
       // term: a nearly horizontal ray, dz ~ 1e-17, lost its crossings to that cancellation.)
       // A root is on the trace when c0 + c1 u has dzE's sign (R >= 0), on the edge when its
@@ -148,9 +164,9 @@ struct RotateExtrude::Trace {
         us[nu++] = wa / dz;  // a horizontal edge: where the trace reaches its height
       } else {
         const double c0 = dzE * ra - dr * wa, c1 = dr * dz;
-        const double au = dzE * dzE * a - c1 * c1, bh = -c0 * c1;
-        const double cu = (dzE * m - c0) * (dzE * m + c0);
-        const double K = a * (c0 - dzE * m) * (c0 + dzE * m) + c1 * c1 * m * m;
+        const double au = dzE * dzE * a - c1 * c1, bh = dzE * dzE * b - c0 * c1;
+        const double cu = (dzE * q - c0) * (dzE * q + c0);
+        const double K = a * (c0 - dzE * m) * (c0 + dzE * m) - 2 * b * c0 * c1 + c1 * c1 * q * q;
         if (K >= 0) {
           const double sq = std::abs(dzE) * std::sqrt(K);
           if (au == 0) {
@@ -211,7 +227,7 @@ struct RotateExtrude::Trace {
     if (!(rhi > m)) return;
     if (a > 0) {
       const double h = std::sqrt((rhi - m) * (rhi + m) / a);
-      ulo = -h, uhi = h;
+      ulo = -b / a - h, uhi = -b / a + h;
     }
     if (dz != 0) {
       double z0u = (zlo - z0) / dz, z1u = (zhi - z0) / dz;
@@ -226,7 +242,8 @@ struct RotateExtrude::Trace {
     const double uc = 0.5 * (ulo + uhi), H = 0.5 * (uhi - ulo);
     const Mat2 S = e.inv.transpose() * e.inv;
     const double cr = e.c.x();
-    const double r2[3] = {m * m + a * uc * uc, 2 * a * uc * H, a * H * H};
+    const double r2[3] = {b == 0 ? m * m + a * uc * uc : q * q + uc * (2 * b + a * uc),
+                          2 * (b + a * uc) * H, a * H * H};
     const double Z[2] = {z0 + dz * uc - e.c.y(), dz * H};
     // S11 (r - cr)^2 + 2 S12 (r - cr) Z + S22 Z^2 = 1, with r = sqrt(r2): r L = K, squared.
     const double L[2] = {2 * S(0, 0) * cr - 2 * S(0, 1) * Z[0], -2 * S(0, 1) * Z[1]};
@@ -265,7 +282,7 @@ struct RotateExtrude::Trace {
         const Vec2 q = e.inv * (Vec2(r, z0 + dz * u) - e.c);
         const double qn = q.norm();
         if (!(qn > 0)) break;
-        const Vec2 dP(a * u * H / r, dz * H);
+        const Vec2 dP((a * u + b) * H / r, dz * H);
         const double df = q.dot(e.inv * dP) / qn;
         if (df == 0) break;
         const double next = x - fx / df;
@@ -347,17 +364,19 @@ void RotateExtrude::Spans(const Ray& ray, TRange range, uint32_t leaf, SpanList&
   if (!bounds_.IntersectP(ray, range, &bt0, &bt1)) return;
   const Vec3& o = ray.o;
   const Vec3& d = ray.d;
-  double a = d.x() * d.x() + d.y() * d.y();
-  // A ray whose distance from the axis changes by less than a few roundings across the box
-  // (a vertical ray with a direction component of 1e-17, say) is traced as vertical from the
-  // box's middle: its closest approach to the axis may lie 1e17 away, where u = t - s0 would
-  // keep no digits of t.
-  const double reach = std::max(bounds_.hi.cwiseAbs().maxCoeff(), bounds_.lo.cwiseAbs().maxCoeff());
-  const bool vertical = std::sqrt(a) * (bt1 - bt0) <= 4 * kMachineEpsilon * reach;
-  if (vertical) a = 0;
-  const double s0 = vertical ? 0.5 * (bt0 + bt1) : -(o.x() * d.x() + o.y() * d.y()) / a;
+  const double a = d.x() * d.x() + d.y() * d.y();
+  // The trace's reference point (Trace): the closest approach to the axis, or the nearer end of
+  // the box's crossing when that lies farther than a few box sizes from it (nearer, u's
+  // magnitudes stay of the box's size).
+  double s0 = a > 0 ? -(o.x() * d.x() + o.y() * d.y()) / a : 0.5 * (bt0 + bt1);
+  const double near = 4 * std::max(bt1 - bt0, bounds_.Diagonal().norm() / d.norm());
+  const bool fold = s0 >= bt0 - near && s0 <= bt1 + near;
+  if (!fold) s0 = std::clamp(s0, bt0, bt1);
   const Vec3 p0 = o + s0 * d;
-  const Trace trace{&profile_, std::hypot(p0.x(), p0.y()), a, p0.z(), d.z()};
+  const double q = std::hypot(p0.x(), p0.y());
+  const double slope = fold ? 0 : p0.x() * d.x() + p0.y() * d.y();
+  const double m = fold ? q : std::abs(p0.x() * d.y() - p0.y() * d.x()) / std::sqrt(a);
+  const Trace trace{&profile_, m, a, p0.z(), d.z(), q, slope};
   SpanList& rev = full_ ? out : tRevolved;
   profile_.Evaluate(&Trace::Leaf, &trace, rev);
   for (Span& sp : rev)

@@ -486,8 +486,9 @@ TEST(RotateExtrude, EdgeCases) {
 
 // Rays perpendicular to a wedge's end plane whose direction carries a rounding (a component of
 // 1e-17 where the true one is 0, as a transform leaves it): nearly horizontal rays lost their
-// crossings to a cancelled discriminant, nearly vertical ones their closest approach to the axis
-// 1e17 away. Each is checked against Contains along the ray.
+// crossings to a cancelled discriminant, nearly vertical ones their digits to a closest approach
+// to the axis 1e17 (or, at 1e-10 off the vertical, 1e10) away. Each is checked against Contains
+// along the ray, and each span end against the change of Contains found by bisection.
 TEST(RotateExtrude, NearlyAxisAlignedRaysThroughAWedge) {
   for (const double angle : {60.0, 90.0, 270.0}) {
     for (const Profile2D& profile :
@@ -501,7 +502,7 @@ TEST(RotateExtrude, NearlyAxisAlignedRaysThroughAWedge) {
       ASSERT_TRUE(wedge.Contains(inside));
       for (const Vec3& d :
            {Vec3(endNormal + Vec3(0, 0, 1e-17)), Vec3(-endNormal - Vec3(0, 0, 3e-17)),
-            Vec3(1e-17, 0, 1), Vec3(0, -3e-17, -1)}) {
+            Vec3(1e-17, 0, 1), Vec3(0, -3e-17, -1), Vec3(1e-10, 0, 1), Vec3(0, 1e-12, -1)}) {
         const Ray r{inside - 6 * d, d};
         const SpanList spans = Shoot(wedge, r);
         ASSERT_FALSE(spans.empty()) << angle << " " << ToString(d);
@@ -512,6 +513,17 @@ TEST(RotateExtrude, NearlyAxisAlignedRaysThroughAWedge) {
           EXPECT_EQ(in, wedge.Contains(r.At(t)))
               << angle << " " << ToString(d) << " t " << t << " " << spans.ToString();
         }
+        for (const Span& sp : spans)
+          for (const double t : {sp.in.t, sp.out.t}) {
+            double lo = t - 1e-3, hi = t + 1e-3;
+            const bool before = wedge.Contains(r.At(lo));
+            ASSERT_NE(before, wedge.Contains(r.At(hi))) << angle << " " << ToString(d) << " " << t;
+            for (int k = 0; k < 60; ++k) {
+              const double mid = 0.5 * (lo + hi);
+              (wedge.Contains(r.At(mid)) == before ? lo : hi) = mid;
+            }
+            EXPECT_NEAR(t, lo, 1e-12) << angle << " " << ToString(d);
+          }
       }
     }
   }
