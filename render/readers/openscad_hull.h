@@ -8,9 +8,12 @@
 // primitives (sphere, cube, cylinder, cone) under their transforms are traced exactly through
 // their support functions (primitives/convex_support.h); meshes and evaluated booleans enter by
 // their vertices, which span the same hull; other exact solids (extrusions, tori) by their
-// tessellation, with a warning giving its deviation. A hull whose parts are all meshes, and every
-// part in --facets=openscad, goes through CGAL's convex_hull_3 of the points (minkowski: of the
-// pairwise vertex sums), which is what openscad does, so the result is openscad's polyhedron.
+// tessellation, with a warning giving its deviation; an extrusion whose profile is a 2-D boolean
+// or a self-intersecting polygon as the extrusions of its union's operands and of the connected
+// parts of their regions computed as polygons (shapes2d/profile_region.h). A hull whose parts are
+// all meshes, and every part in --facets=openscad, goes through CGAL's convex_hull_3 of the points
+// (minkowski: of the pairwise vertex sums), which is what openscad does, so the result is
+// openscad's polyhedron.
 //
 // minkowski(): a non-convex operand is split into convex parts as openscad splits it (CGAL's Nef
 // convex_decomposition_3, csg/reference/convex_decomposition.h; a located error in a build

@@ -234,3 +234,36 @@ TEST(RotateExtrudeTessellation, NonConvexProfilesWithHoles) {
 
 }  // namespace
 }  // namespace csgrt
+
+namespace csgrt {
+namespace {
+
+// The tree's top and its operands, for callers that compute a profile's region by other means
+// (the OpenSCAD reader's hull and minkowski): sub-profiles with the same membership.
+TEST(ProfileTree, OperandsAndUnionPartsKeepTheRegion) {
+  const Profile2D square = Profile2D::Rectangle(Vec2(0, 0), Vec2(3, 3));
+  const Profile2D disc = Profile2D::Circle(Vec2(3, 3), 1);
+  const Profile2D cut = Profile2D::Difference({Profile2D::Rectangle(Vec2(4, 0), Vec2(8, 2)), disc});
+  const Profile2D all = Profile2D::Union({square, Profile2D::Union({disc, cut})});
+  EXPECT_EQ(all.TopOp(), Profile2D::Op::kUnion);
+  EXPECT_EQ(all.Operands().size(), 2u);
+  const std::vector<Profile2D> parts = all.UnionParts();
+  ASSERT_EQ(parts.size(), 3u);
+  EXPECT_EQ(parts[0].TopOp(), Profile2D::Op::kLeaf);
+  EXPECT_EQ(parts[1].TopOp(), Profile2D::Op::kLeaf);
+  EXPECT_EQ(parts[2].TopOp(), Profile2D::Op::kDifference);
+  EXPECT_EQ(parts[2].Operands().size(), 2u);
+  EXPECT_EQ(square.UnionParts().size(), 1u);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1, 9);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec2 p(u(rng), 0.6 * u(rng));
+    bool any = false;
+    for (const Profile2D& part : parts) any = any || part.Contains(p);
+    EXPECT_EQ(any, all.Contains(p)) << p.transpose();
+    EXPECT_EQ(parts[2].Contains(p), cut.Contains(p));
+  }
+}
+
+}  // namespace
+}  // namespace csgrt

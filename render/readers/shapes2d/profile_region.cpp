@@ -1,5 +1,6 @@
 #include "render/readers/shapes2d/profile_region.h"
 
+#include <Eigen/SVD>
 #include <polyclipping/clipper.hpp>
 
 #include <algorithm>
@@ -58,7 +59,8 @@ cl::Paths LeafPaths(const Profile2D& leaf, Sense sense, int sides, Grid& g, doub
     const double rho = sense == Sense::kOuter ? 1 / std::cos(kPi / sides) : 1.0;
     std::vector<Vec2> ring;
     const double h = AppendEllipseRing(e, sides, rho, &ring);
-    const double stretch = std::max(e.m.col(0).norm(), e.m.col(1).norm()) * std::sqrt(2.0);
+    // h is measured in the unit circle's frame: times the map's largest stretch.
+    const double stretch = Eigen::JacobiSVD<Mat2>(e.m).singularValues()(0);
     *ellipseDev = std::max(*ellipseDev, h * stretch);
     cl::Path p;
     for (const Vec2& v : ring) p.push_back(g.Point(v));
