@@ -127,6 +127,30 @@ TEST(OpenScadHullOfProfiles, MinkowskiOfASquareMinusACircleIsWithinItsDeviation)
   ExpectMembership(scene, dist, Bounds3(Vec3(-4, -4, -1), Vec3(4, 4, 3)), deviation + 1e-9);
 }
 
+TEST(OpenScadHullOfProfiles, MinkowskiOfABowTiePrismIsTheUnionOfItsTrianglesSums) {
+  if (!ConvexDecompositionAvailable())
+    GTEST_SKIP() << "built without the CGAL reference: no convex decomposition";
+  // The bow-tie's two triangles touch at (1, 1); each triangle's prism plus the cube is the hull
+  // of the pairwise vertex sums. (openscad 2021 makes this sum empty.)
+  const Scene scene = Csg(
+      "minkowski() { linear_extrude(height = 1, center = false) { polygon(points = [[0, 0], [2, "
+      "2], [2, 0], [0, 2]], paths = undef, convexity = 1); } cube(size = [0.25, 0.25, 0.25], "
+      "center = false); }");
+  std::vector<std::function<double(const Vec3&)>> sums;
+  for (const auto& tri :
+       {std::vector<Vec2>{{0, 0}, {1, 1}, {0, 2}}, std::vector<Vec2>{{2, 0}, {2, 2}, {1, 1}}}) {
+    std::vector<Vec3> pts;
+    for (const Vec2& v : tri)
+      for (int c = 0; c < 16; ++c)
+        pts.emplace_back(v.x() + 0.25 * (c & 1), v.y() + 0.25 * ((c >> 1) & 1),
+                         (c & 8 ? 1 : 0) + 0.25 * ((c >> 2) & 1));
+    sums.push_back(HullOfSamples(pts));
+  }
+  ExpectMembership(
+      scene, [&](const Vec3& p) { return std::min(sums[0](p), sums[1](p)); },
+      Bounds3(Vec3(-0.5, -0.5, -0.5), Vec3(2.75, 2.75, 1.75)), 1e-9);
+}
+
 TEST(OpenScadHullOfProfiles, RegionDeviationBoundsAnIntersectionOfCircles) {
   // A lens (two discs of radius 2, centres 3 apart): the bracket bounds the polygons' distance
   // from it, which the tangent-free crossing keeps near the discs' own deviation.
