@@ -41,7 +41,7 @@ file(GLOB CSGRT_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
      ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/readers/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/readers/shapes2d/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/texture/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mit_grid/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/distributed/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/distributed/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/modules/*.cpp)
 list(FILTER CSGRT_RENDER_SOURCES EXCLUDE REGEX "/(oiio_module|mpi_module)\\.cpp$")
 add_library(csgrt_render STATIC ${CSGRT_RENDER_SOURCES})
 target_link_libraries(csgrt_render
@@ -55,14 +55,15 @@ add_dependencies(csgrt_render csgrt_oiio)
 pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 target_link_libraries(csgrt_render PRIVATE PkgConfig::LIB3MF PkgConfig::LIBZIP)
-# Where image_module.cpp looks for the module: relative to the installed program, and the build.
+# Where the modules are looked for (render/modules/module_loader.cpp): relative to the installed
+# program, and in the build (each module's build path goes to the file that loads it).
 file(RELATIVE_PATH _module_from_bin ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
      ${CMAKE_INSTALL_PREFIX}/${CSGRT_MODULE_INSTALL_DIR})
 # MPI (render/distributed/): a module like the image module, built when MPI is found, loaded only
 # when an MPI launcher started csgrt. MPI's C API from C++ (its C++ bindings are deprecated).
 set(MPI_CXX_SKIP_MPICXX ON)
 find_package(MPI COMPONENTS CXX)
-set(_mpi_defs "CSGRT_MODULE_DIR_FROM_BIN=\"${_module_from_bin}\"")
+set(_mpi_defs)
 if(MPI_CXX_FOUND)
   add_library(csgrt_mpi MODULE distributed/mpi_module.cpp)
   target_include_directories(csgrt_mpi PRIVATE ${PROJECT_SOURCE_DIR})
@@ -80,7 +81,9 @@ endif()
 set_source_files_properties(distributed/mpi_session.cpp PROPERTIES COMPILE_DEFINITIONS
   "${_mpi_defs}")
 set_source_files_properties(image/image_module.cpp PROPERTIES COMPILE_DEFINITIONS
-  "CSGRT_MODULE_DIR_FROM_BIN=\"${_module_from_bin}\";CSGRT_MODULE_BUILD_PATH=\"$<TARGET_FILE:csgrt_oiio>\"")
+  "CSGRT_MODULE_BUILD_PATH=\"$<TARGET_FILE:csgrt_oiio>\"")
+set_source_files_properties(modules/module_loader.cpp PROPERTIES COMPILE_DEFINITIONS
+  "CSGRT_MODULE_DIR_FROM_BIN=\"${_module_from_bin}\"")
 
 # The csgrt command (render/cli/): one file per subcommand. `check` needs the CGAL reference,
 # which a build may leave out (CSGRT_BUILD_REFERENCE=OFF).

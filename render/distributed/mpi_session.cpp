@@ -3,18 +3,21 @@
 #include <dlfcn.h>
 
 #include <cstdlib>
-#include <filesystem>
 #include <stdexcept>
 
 #include "render/distributed/mpi_abi.h"
+#include "render/modules/module_loader.h"
 
 namespace csgrt {
-
-namespace fs = std::filesystem;
 
 namespace {
 
 constexpr const char* kModuleFile = "libcsgrt_mpi.so";
+#ifdef CSGRT_WITH_MPI
+constexpr const char* kModuleBuildPath = CSGRT_MPI_MODULE_BUILD_PATH;
+#else
+constexpr const char* kModuleBuildPath = nullptr;  // no module: only CSGRT_MPI_MODULE names one
+#endif
 
 bool EnvInt(const char* name, int* value) {
   const char* s = std::getenv(name);
@@ -62,19 +65,7 @@ bool BuiltWithMpi() {
 }
 
 std::vector<std::string> MpiModuleCandidates() {
-  if (const char* env = std::getenv("CSGRT_MPI_MODULE"); env && *env) return {env};
-  std::vector<std::string> out;
-#ifdef CSGRT_WITH_MPI
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path bin = exe.parent_path();
-    out.push_back((bin / CSGRT_MODULE_DIR_FROM_BIN / kModuleFile).lexically_normal().string());
-    out.push_back((bin / kModuleFile).string());
-  }
-  out.push_back(CSGRT_MPI_MODULE_BUILD_PATH);
-#endif
-  return out;
+  return ModuleCandidates("CSGRT_MPI_MODULE", kModuleFile, kModuleBuildPath);
 }
 
 MpiSession& MpiSession::Get() {
@@ -84,41 +75,30 @@ MpiSession& MpiSession::Get() {
 
 bool MpiSession::Join(std::string* error) {
   if (api_) return true;
-  std::string tried;
-  for (const std::string& path : MpiModuleCandidates()) {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) {
-      tried += "\n  " + path + " (no such file)";
-      continue;
-    }
-    // Global: Open MPI loads its own components with dlopen, and they look for libmpi's
-    // symbols in the global scope.
-    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
-    if (!handle) {
-      tried += "\n  " + path + " (" + ::dlerror() + ")";
-      continue;
-    }
+  const CsgrtMpiApi* api = nullptr;
+  const auto bind = [&api](void* handle) {
     auto fn = reinterpret_cast<CsgrtMpiApiFn>(::dlsym(handle, "csgrt_mpi_api"));
-    const CsgrtMpiApi* api = fn ? fn() : nullptr;
-    if (!api || api->abi != CSGRT_MPI_MODULE_ABI) {
-      tried += "\n  " + path + " (built for another version of csgrt)";
-      ::dlclose(handle);
-      continue;
-    }
-    char err[256] = "";
-    int rank = 0, size = 1;
-    if (api->join(&rank, &size, err, sizeof err) != 0) {
-      *error = std::string("cannot join the MPI job: ") + err;
-      return false;
-    }
-    api_ = api;
-    rank_ = rank;
-    size_ = size;
-    return true;  // the module stays loaded until the process ends
+    api = fn ? fn() : nullptr;
+    return api && api->abi == CSGRT_MPI_MODULE_ABI;
+  };
+  std::string tried;
+  // Global: Open MPI loads its own components with dlopen, and they look for libmpi's symbols
+  // in the global scope.
+  if (!LoadModule(MpiModuleCandidates(), RTLD_NOW | RTLD_GLOBAL, bind, &tried)) {
+    *error = std::string("cannot load csgrt's MPI module ") + kModuleFile + "; looked for:" +
+             (tried.empty() ? std::string("\n  (none: this build has no MPI)") : tried);
+    return false;
   }
-  *error = std::string("cannot load csgrt's MPI module ") + kModuleFile + "; looked for:" +
-           (tried.empty() ? std::string("\n  (none: this build has no MPI)") : tried);
-  return false;
+  char err[256] = "";
+  int rank = 0, size = 1;
+  if (api->join(&rank, &size, err, sizeof err) != 0) {
+    *error = std::string("cannot join the MPI job: ") + err;
+    return false;
+  }
+  api_ = api;
+  rank_ = rank;
+  size_ = size;
+  return true;  // the module stays loaded until the process ends
 }
 
 MpiSession::~MpiSession() {
