@@ -94,7 +94,9 @@ int32_t TileIndex(const TileRect& t, int tileSize, int columns) {
 Image RenderAsRoot(const Renderer& renderer, const MpiSession& mpi, RenderStats* stats) {
   const std::vector<TileRect> tiles = renderer.Tiles();
   const int channels = renderer.Channels();
-  Image img(renderer.settings().width, renderer.settings().height, channels);
+  // Not zeroed first: the loop below ends when every tile is in (the tiles cover the image) or
+  // the render was cancelled, which *stats reports and after which nothing writes the image.
+  Image img = Image::Uninitialized(renderer.settings().width, renderer.settings().height, channels);
 
   LocalQueue local;  // rank 0's own threads take from the shared queue below, through this
   std::deque<int> queue;
@@ -331,7 +333,8 @@ void SendImage(const MpiSession& mpi, int frame, const Image& img) {
 
 Image RecvImage(const MpiSession& mpi, int source, int width, int height, int channels,
                 int* frame) {
-  Image img(width, height, channels);
+  // Every pixel comes from the message (one of another size is refused below).
+  Image img = Image::Uninitialized(width, height, channels);
   int32_t head[4] = {0, 0, 0, 0};
   std::vector<char> buf(sizeof head + img.pixels.size() * sizeof(float));
   mpi.Recv(buf.data(), buf.size(), source, kTagFrame);

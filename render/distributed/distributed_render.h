@@ -16,7 +16,8 @@ namespace csgrt {
 // Every rank calls it with the same renderer settings. Rank 0 returns the whole image and
 // stats covering every rank (threads and counters summed, ranks = the job's size); the other
 // ranks return an empty image and their own stats. On cancellation (a signal: launchers pass it
-// to every rank) stats->cancelled is set on rank 0 and the image is incomplete.
+// to every rank) stats->cancelled is set on rank 0 and the pixels of the tiles not rendered are
+// indeterminate: such an image is not for writing.
 Image RenderAcrossRanks(const Renderer& renderer, const MpiSession& mpi, RenderStats* stats);
 
 // An animation's frame sent whole from the rank that rendered it to rank 0 (SendImage), and
