@@ -2,31 +2,26 @@
 // OpenImageIO's ImageBufAlgo::compare.
 //
 // Each case renders one view at 160x120 with one ray per pixel centre, writes it as PNG to
-// BUILD/test-out/golden/NAME.png and compares it with tests/golden/ref/NAME.png. A pixel fails
-// when a channel differs by more than 2/255 (rounding of a value near a byte step on another
-// compiler or libm); a case fails when more than its stated fraction of pixels fail (a ray that
-// grazes a silhouette or a CSG seam may land on the other side elsewhere). On failure the test
-// also writes NAME-diff.png (the absolute difference, scaled by 8) beside the output.
+// BUILD/test-out/golden/NAME.png and compares it with tests/golden/ref/NAME.png (golden_compare.h).
+// A pixel fails when a channel differs by more than 2/255 (rounding of a value near a byte step
+// on another compiler or libm); a case fails when more than its stated fraction of pixels fail (a
+// ray that grazes a silhouette or a CSG seam may land on the other side elsewhere). On failure
+// the test also writes NAME-diff.png (the absolute difference, scaled by 8) beside the output.
 //
 // Regenerate the references after an intended change, then look at them:
 //   CSGRT_UPDATE_GOLDEN=1 ./build/tests/csgrt_golden_tests
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <cstdlib>
-#include <filesystem>
 #include <functional>
 
+#include "golden/golden_compare.h"
 #include "golden/test_scenes.h"
-#include "render/image/image_io.h"
 #include "render/readers/scene_load.h"
 #include "render/renderer.h"
 
 namespace csgrt {
 namespace {
 
-namespace fs = std::filesystem;
 using namespace testscenes;
 
 struct GoldenCase {
@@ -81,38 +76,7 @@ TEST_P(Golden, MatchesReference) {
   rs.samples = 1;
   const Image img = Renderer(scene, tree, rs).Render();
 
-  const fs::path outDir = fs::path(CSGRT_BINARY_DIR) / "test-out" / "golden";
-  fs::create_directories(outDir);
-  const fs::path actual = outDir / (gc.name + ".png");
-  const fs::path ref = fs::path(CSGRT_SOURCE_DIR) / "tests" / "golden" / "ref" / (gc.name + ".png");
-  WriteImage(actual.string(), img, PixelEncoding::kLinear);
-  if (std::getenv("CSGRT_UPDATE_GOLDEN")) {
-    fs::create_directories(ref.parent_path());
-    fs::copy_file(actual, ref, fs::copy_options::overwrite_existing);
-    GTEST_SKIP() << "wrote " << ref;
-  }
-  ASSERT_TRUE(fs::exists(ref)) << ref << " is missing; see the command at the top of this file";
-
-  OIIO::ImageBuf a(actual.string()), b(ref.string());
-  ASSERT_TRUE(a.read() && b.read()) << a.geterror() << b.geterror();
-  ASSERT_EQ(a.spec().width, b.spec().width);
-  ASSERT_EQ(a.spec().height, b.spec().height);
-  ASSERT_EQ(a.nchannels(), b.nchannels());
-  const float failThresh = 2.0f / 255, warnThresh = 1.0f / 255;
-  const OIIO::ImageBufAlgo::CompareResults cr =
-      OIIO::ImageBufAlgo::compare(a, b, failThresh, warnThresh);
-  ASSERT_FALSE(cr.error) << a.geterror() << b.geterror();
-  const double pixels = static_cast<double>(a.spec().width) * a.spec().height;
-  const bool ok = cr.nfail <= gc.allowedFailFraction * pixels;
-  if (!ok) {
-    OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(a, b);
-    diff = OIIO::ImageBufAlgo::mul(diff, 8.0f);
-    diff.write((outDir / (gc.name + "-diff.png")).string());
-  }
-  EXPECT_TRUE(ok) << gc.name << ": " << cr.nfail << " pixels differ by more than " << failThresh
-                  << " (allowed " << gc.allowedFailFraction * pixels << "), max error "
-                  << cr.maxerror << " at " << cr.maxx << "," << cr.maxy << "; diff image in "
-                  << outDir;
+  golden::ExpectMatchesReference(gc.name, img, PixelEncoding::kLinear, gc.allowedFailFraction);
 }
 
 INSTANTIATE_TEST_SUITE_P(Views, Golden, ::testing::ValuesIn(Cases()),

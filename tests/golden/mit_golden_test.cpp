@@ -1,6 +1,6 @@
 // Golden colour images of the MIT 6.837 course's kinds of scene, from scenes written for csgrt in
 // the course's format (tests/data/mit/), rendered with the course's flags and compared with
-// tests/golden/ref/mit-NAME.png as golden_test.cpp compares its views: a pixel fails beyond
+// tests/golden/ref/mit-NAME.png by golden_compare.h, as golden_test.cpp does: a pixel fails beyond
 // 2/255 in a channel, the case when more than its stated fraction of the pixels fail.
 //
 //   phong_shadows  assignment 4: Phong highlights, point and directional lights, -shadows
@@ -15,21 +15,15 @@
 //   CSGRT_UPDATE_GOLDEN=1 ./build/tests/csgrt_golden_tests --gtest_filter='MitGolden*'
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <cstdlib>
-#include <filesystem>
 #include <string>
 
-#include "render/image/image_io.h"
+#include "golden/golden_compare.h"
 #include "render/mit_grid/grid_view.h"
 #include "render/readers/scene_load.h"
 #include "render/renderer.h"
 
 namespace csgrt {
 namespace {
-
-namespace fs = std::filesystem;
 
 struct MitCase {
   std::string name;  // tests/data/mit/NAME.txt, reference mit-NAME.png (with '_' as '-')
@@ -116,33 +110,7 @@ TEST_P(MitGolden, MatchesReference) {
   std::string file = "mit-" + mc.name;
   for (char& ch : file)
     if (ch == '_') ch = '-';
-  const fs::path outDir = fs::path(CSGRT_BINARY_DIR) / "test-out" / "golden";
-  fs::create_directories(outDir);
-  const fs::path actual = outDir / (file + ".png");
-  const fs::path ref = fs::path(CSGRT_SOURCE_DIR) / "tests" / "golden" / "ref" / (file + ".png");
-  WriteImage(actual.string(), img, PixelEncoding::kLinear);
-  if (std::getenv("CSGRT_UPDATE_GOLDEN")) {
-    fs::copy_file(actual, ref, fs::copy_options::overwrite_existing);
-    GTEST_SKIP() << "wrote " << ref;
-  }
-  ASSERT_TRUE(fs::exists(ref)) << ref << " is missing; see the command at the top of this file";
-  OIIO::ImageBuf a(actual.string()), b(ref.string());
-  ASSERT_TRUE(a.read() && b.read()) << a.geterror() << b.geterror();
-  ASSERT_EQ(a.spec().width, b.spec().width);
-  ASSERT_EQ(a.spec().height, b.spec().height);
-  const float failThresh = 2.0f / 255, warnThresh = 1.0f / 255;
-  const auto cr = OIIO::ImageBufAlgo::compare(a, b, failThresh, warnThresh);
-  ASSERT_FALSE(cr.error) << a.geterror() << b.geterror();
-  const double pixels = static_cast<double>(a.spec().width) * a.spec().height;
-  const bool ok = cr.nfail <= mc.allowedFailFraction * pixels;
-  if (!ok) {
-    OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(a, b);
-    diff = OIIO::ImageBufAlgo::mul(diff, 8.0f);
-    diff.write((outDir / (file + "-diff.png")).string());
-  }
-  EXPECT_TRUE(ok) << mc.name << ": " << cr.nfail << " pixels differ by more than " << failThresh
-                  << " (allowed " << mc.allowedFailFraction * pixels << "), max error "
-                  << cr.maxerror << " at " << cr.maxx << "," << cr.maxy;
+  golden::ExpectMatchesReference(file, img, PixelEncoding::kLinear, mc.allowedFailFraction);
 }
 
 INSTANTIATE_TEST_SUITE_P(Course, MitGolden, ::testing::ValuesIn(Cases()),
