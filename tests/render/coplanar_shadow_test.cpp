@@ -13,13 +13,13 @@
 
 #include "golden/test_scenes.h"
 #include "primitives/mesh.h"
-#include "render/camera.h"
-#include "render/shading.h"
+#include "render/shadow_rays.h"
 
 namespace csgrt {
 namespace {
 
 using namespace testscenes;
+using namespace csgrt::testing;
 
 // A closed triangle mesh of the box [lo, hi] (outward, counter-clockwise).
 NodePtr MeshBoxNode(const Vec3& lo, const Vec3& hi) {
@@ -74,54 +74,9 @@ Scene TwoCuttersOneFloor() {
                       Vec3(0, 0, 0), 4);
 }
 
-struct ShadowCount {
-  uint64_t rays = 0, blocked = 0, selfShadowed = 0;
-};
-
-// Shadow rays from every visible hit toward each light and a few more directions above; a
-// self-shadowed ray is blocked within a hair of its start, on any leaf. (The hair, 1e-9 of the
-// scene's size, only classifies outcomes for the test: the rule itself uses no tolerance.)
-template <class ShadowFn>
-ShadowCount CountSelfShadowed(const Scene& scene, int w, int h, ShadowFn shadow) {
-  const CsgTree tree(*scene.root);
-  const ViewCamera cam(scene.camera, w, h);
-  TraceScratch s;
-  const double hair = 1e-9 * tree.Bounds().Scale();
-  std::vector<std::pair<Vec3, double>> dirs = {
-      {Vec3(0.1, 0.2, 1), kInf}, {Vec3(1, 2, 3), kInf}, {Vec3(-2, 1, 0.5), kInf}};
-  for (const Light& l : scene.lights)
-    if (l.kind == Light::Kind::kDirectional) dirs.push_back({-l.direction, kInf});
-  ShadowCount c;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const Ray r = cam.Generate(x + 0.5, y + 0.5);
-      Boundary hit;
-      if (!FindVisibleHit(tree, r, cam.TMin(), s, &hit)) continue;
-      const Vec3 p = r.At(hit.t);
-      Vec3 n = tree.WorldNormal(r, hit);
-      if (n.dot(r.d) > 0) n = -n;
-      std::vector<std::pair<Vec3, double>> rays = dirs;
-      for (const Light& l : scene.lights)
-        if (l.kind == Light::Kind::kPoint) rays.push_back({l.position - p, 1.0});
-      for (const auto& [d, tl] : rays) {
-        if (!(n.dot(d) > 0)) continue;  // the renderer casts no shadow ray there
-        ++c.rays;
-        const ShadowResult res = shadow(tree, p, hit, d, tl, s);
-        c.blocked += res.blocked;
-        if (res.blocked && std::abs(res.blocker.t) * d.norm() < hair) ++c.selfShadowed;
-      }
-    }
-  return c;
-}
-
-ShadowResult RendererShadow(const CsgTree& tree, const Vec3& p, const Boundary& own, const Vec3& d,
-                            double tl, TraceScratch& s) {
-  return TraceShadow(tree, SurfaceLeaves(tree), p, own, d, tl, s);
-}
-
 // The rule by surface tag alone: over the whole line, the own leaf's boundary nearest t = 0 is
 // the origin's crossing and every other boundary in (0, t_light) blocks. It must show
-// self-shadowed rays here, or the count above proves nothing.
+// self-shadowed rays here, or the count below proves nothing.
 ShadowResult TagOnlyShadow(const CsgTree& tree, const Vec3& p, const Boundary& own, const Vec3& d,
                            double tl, TraceScratch& s) {
   ShadowResult res;
@@ -146,14 +101,19 @@ ShadowResult TagOnlyShadow(const CsgTree& tree, const Vec3& p, const Boundary& o
 }
 
 TEST(CoplanarShadows, NoSelfShadowOnSharedFaces) {
+  // Shadow rays toward each light and a few more directions above; a self-shadowed ray is blocked
+  // within a hair of its start, on any leaf.
+  const std::vector<Vec3> kAbove = {Vec3(0.1, 0.2, 1), Vec3(1, 2, 3), Vec3(-2, 1, 0.5)};
   std::vector<std::pair<const char*, Scene>> scenes;
   scenes.emplace_back("boxes", OverlappingBoxes(false));
   scenes.emplace_back("mesh-boxes", OverlappingBoxes(true));
   scenes.emplace_back("two-cutters", TwoCuttersOneFloor());
   uint64_t tagOnly = 0;
   for (const auto& [name, scene] : scenes) {
-    const ShadowCount c = CountSelfShadowed(scene, 120, 90, RendererShadow);
-    const ShadowCount naive = CountSelfShadowed(scene, 120, 90, TagOnlyShadow);
+    const ShadowRayCount c =
+        CountShadowRays(scene, 120, 90, kAbove, SelfShadowBy::kAnyLeaf, RendererShadow);
+    const ShadowRayCount naive =
+        CountShadowRays(scene, 120, 90, kAbove, SelfShadowBy::kAnyLeaf, TagOnlyShadow);
     std::printf("%-12s %llu shadow rays: %llu self-shadowed (by tag only: %llu), %llu blocked\n",
                 name, static_cast<unsigned long long>(c.rays),
                 static_cast<unsigned long long>(c.selfShadowed),

@@ -27,6 +27,7 @@
 #include "render/image/image_io.h"
 #include "render/renderer.h"
 #include "render/shading.h"
+#include "render/shadow_rays.h"
 #include "render/test_images.h"
 
 extern char** environ;
@@ -35,6 +36,7 @@ namespace csgrt {
 namespace {
 
 using namespace testscenes;
+using namespace csgrt::testing;
 
 Image RenderImage(const Scene& scene, RenderMode mode, RenderSettings s = {},
                   RenderStats* stats = nullptr) {
@@ -207,56 +209,8 @@ TEST(Render, TwoLightsGiveTheSumOfEachImage) {
   EXPECT_LT(maxErr, 4 * 0x1.0p-24 * maxVal);  // float rounding of the stored sums only
 }
 
-// Shadow rays from every visible hit point of a scene, toward each light and toward a few
-// more directions; a self-hit is a blocker on the ray's own leaf within a hair of the start.
-// (That hair, 1e-9 of the scene's size, only classifies outcomes for the test; the shadow rule
-// uses no tolerance. Real re-hits of a leaf, across a hole, are far longer.)
-struct SelfHitCount {
-  uint64_t rays = 0, selfHits = 0, blocked = 0;
-};
-template <class ShadowFn>
-SelfHitCount CountSelfHits(const Scene& scene, int w, int h, ShadowFn shadow) {
-  const CsgTree tree(*scene.root);
-  const ViewCamera cam(scene.camera, w, h);
-  TraceScratch s;
-  const double hair = 1e-9 * tree.Bounds().Scale();
-  std::vector<Vec3> dirs = {Vec3(1, 2, 3), Vec3(-2, 1, 0.5), Vec3(0.3, -1, 2), Vec3(0, 0, 1)};
-  for (const Light& l : scene.lights)
-    if (l.kind == Light::Kind::kDirectional) dirs.push_back(-l.direction);
-  SelfHitCount c;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const Ray r = cam.Generate(x + 0.5, y + 0.5);
-      Boundary hit;
-      if (!FindVisibleHit(tree, r, cam.TMin(), s, &hit)) continue;
-      const Vec3 p = r.At(hit.t);
-      Vec3 n = tree.WorldNormal(r, hit);
-      if (n.dot(r.d) > 0) n = -n;
-      std::vector<std::pair<Vec3, double>> rays;
-      for (const Light& l : scene.lights)
-        if (l.kind == Light::Kind::kPoint) rays.push_back({l.position - p, 1.0});
-      for (const Vec3& d : dirs)
-        if (d.squaredNorm() > 0) rays.push_back({d, kInf});
-      for (const auto& [d, tl] : rays) {
-        if (!(n.dot(d) > 0)) continue;  // the renderer casts no shadow ray there
-        ++c.rays;
-        const ShadowResult res = shadow(tree, p, hit, d, tl, s);
-        c.blocked += res.blocked;
-        if (res.blocked && res.blocker.leaf == hit.leaf &&
-            std::abs(res.blocker.t) * d.norm() < hair)
-          ++c.selfHits;
-      }
-    }
-  return c;
-}
-
-ShadowResult RendererShadow(const CsgTree& tree, const Vec3& p, const Boundary& own, const Vec3& d,
-                            double tl, TraceScratch& s) {
-  return TraceShadow(tree, SurfaceLeaves(tree), p, own, d, tl, s);
-}
-
 // The naive test the rule replaces: spans over [0, t_light], any boundary in (0, t_light)
-// blocks. It must show self-hits, or the count above proves nothing.
+// blocks. It must show self-hits, or the count below proves nothing.
 ShadowResult NaiveShadow(const CsgTree& tree, const Vec3& p, const Boundary&, const Vec3& d,
                          double tl, TraceScratch& s) {
   ShadowResult res;
@@ -272,7 +226,12 @@ ShadowResult NaiveShadow(const CsgTree& tree, const Vec3& p, const Boundary&, co
   return res;
 }
 
+// Shadow rays from every visible hit point of a scene, toward each light and toward a few more
+// directions; a self-hit is a blocker on the ray's own leaf within a hair of the start (real
+// re-hits of a leaf, across a hole, are far longer).
 TEST(Shadows, NoSelfHits) {
+  const std::vector<Vec3> kDirections = {Vec3(1, 2, 3), Vec3(-2, 1, 0.5), Vec3(0.3, -1, 2),
+                                         Vec3(0, 0, 1)};
   std::vector<std::pair<const char*, Scene>> scenes;
   scenes.emplace_back("classic", Classic());
   scenes.emplace_back("cube-minus-spheres", CubeMinusSpheres(60));
@@ -284,15 +243,17 @@ TEST(Shadows, NoSelfHits) {
   scenes.emplace_back("classic-far", std::move(far));
   uint64_t naiveSelfHits = 0;
   for (const auto& [name, scene] : scenes) {
-    const SelfHitCount c = CountSelfHits(scene, 120, 90, RendererShadow);
-    EXPECT_EQ(c.selfHits, 0u) << name;
+    const ShadowRayCount c =
+        CountShadowRays(scene, 120, 90, kDirections, SelfShadowBy::kOwnLeaf, RendererShadow);
+    EXPECT_EQ(c.selfShadowed, 0u) << name;
     EXPECT_GT(c.rays, 5000u) << name;
-    const SelfHitCount naive = CountSelfHits(scene, 120, 90, NaiveShadow);
-    naiveSelfHits += naive.selfHits;
+    const ShadowRayCount naive =
+        CountShadowRays(scene, 120, 90, kDirections, SelfShadowBy::kOwnLeaf, NaiveShadow);
+    naiveSelfHits += naive.selfShadowed;
     std::printf("%-20s %llu shadow rays: %llu self-hits (naive test: %llu), %llu blocked\n", name,
                 static_cast<unsigned long long>(c.rays),
-                static_cast<unsigned long long>(c.selfHits),
-                static_cast<unsigned long long>(naive.selfHits),
+                static_cast<unsigned long long>(c.selfShadowed),
+                static_cast<unsigned long long>(naive.selfShadowed),
                 static_cast<unsigned long long>(c.blocked));
   }
   EXPECT_GT(naiveSelfHits, 100u);  // the count can fail
