@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <map>
 #include <random>
 
 #include "primitives/linear_extrude.h"
+#include "primitives/mesh_checks.h"
 #include "primitives/profile/profile_rings.h"
 #include "primitives/rotate_extrude.h"
 #include "primitives/tessellate.h"
@@ -15,28 +15,10 @@
 namespace csgrt {
 namespace {
 
+using testing::ClosedAndOriented;
+using testing::Volume;
+
 const Bounds3 kClip(Vec3(-10, -10, -10), Vec3(10, 10, 10));
-
-// Every directed edge once and its reverse once, and no triangle of zero area.
-::testing::AssertionResult ClosedAndOriented(const PolyMesh& m) {
-  std::map<std::pair<uint32_t, uint32_t>, int> edges;
-  for (const auto& t : m.triangles) {
-    const Vec3 n = (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]);
-    if (!(n.norm() > 0)) return ::testing::AssertionFailure() << "a degenerate triangle";
-    for (int i = 0; i < 3; ++i) ++edges[{t[i], t[(i + 1) % 3]}];
-  }
-  for (const auto& [e, n] : edges)
-    if (n != 1 || edges.count({e.second, e.first}) != 1 || edges.at({e.second, e.first}) != 1)
-      return ::testing::AssertionFailure() << "edge " << e.first << "-" << e.second;
-  return ::testing::AssertionSuccess();
-}
-
-double Volume(const PolyMesh& m) {
-  double v = 0;
-  for (const auto& t : m.triangles)
-    v += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]])) / 6;
-  return v;
-}
 
 // A five-pointed star, outer radius 2, inner 0.8, centred at c.
 std::vector<Vec2> Star(const Vec2& c = Vec2(0, 0)) {

@@ -5,10 +5,9 @@
 // the axis, walls 1e-6 thick, solids 1e6 from the origin.
 #include <gtest/gtest.h>
 
-#include <map>
-
 #include "primitives/cone.h"
 #include "primitives/linear_extrude.h"
+#include "primitives/mesh_checks.h"
 #include "primitives/property_check.h"
 #include "primitives/rotate_extrude.h"
 #include "primitives/tessellate.h"
@@ -19,7 +18,9 @@ namespace csgrt {
 namespace {
 
 using testing::CheckSolidPrimitive;
+using testing::ClosedAndOriented;
 using testing::EndpointTol;
+using testing::Volume;
 
 SpanList Shoot(const Primitive& p, const Ray& r, TRange range = TRange{-kInf, kInf}) {
   SpanList s;
@@ -221,36 +222,18 @@ TEST(LinearExtrude, ConstructorValidates) {
   EXPECT_NE(LinearExtrude(Square(0, 1), 1).ToString().find("linear_extrude"), std::string::npos);
 }
 
-// A closed, consistently oriented mesh: every directed edge once, its reverse once.
-::testing::AssertionResult Closed(const PolyMesh& m) {
-  std::map<std::pair<uint32_t, uint32_t>, int> edges;
-  for (const auto& t : m.triangles)
-    for (int i = 0; i < 3; ++i) ++edges[{t[i], t[(i + 1) % 3]}];
-  for (const auto& [e, n] : edges)
-    if (n != 1 || edges.count({e.second, e.first}) != 1 || edges.at({e.second, e.first}) != 1)
-      return ::testing::AssertionFailure() << "edge " << e.first << "-" << e.second;
-  return ::testing::AssertionSuccess();
-}
-
-double Volume(const PolyMesh& m) {
-  double v = 0;
-  for (const auto& t : m.triangles)
-    v += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]])) / 6;
-  return v;
-}
-
 TEST(LinearExtrude, TessellatesConvexPolygonsAndEllipses) {
   const Bounds3 clip(Vec3(-10, -10, -10), Vec3(10, 10, 10));
   // A frustum over [-1, 1]^2 (clockwise, with a collinear point): V = A h (1 + s + s^2) / 3.
   const LinearExtrude frustum(Profile2D::Polygon({{{-1, -1}, {-1, 1}, {1, 1}, {1, 0}, {1, -1}}}), 2,
                               true, Vec2(0.5, 0.5));
   Tessellation t = Tessellate(frustum, 0, TessellationSide::kOnSurface, clip);
-  EXPECT_TRUE(Closed(t.mesh));
+  EXPECT_TRUE(ClosedAndOriented(t.mesh));
   EXPECT_NEAR(Volume(t.mesh), 4 * 2 * 1.75 / 3, 1e-14);
   EXPECT_LE(t.deviation, 1e-15);
   const LinearExtrude pyramid(Square(-1, 1), 3, false, Vec2(0, 0));
   t = Tessellate(pyramid, 0, TessellationSide::kOnSurface, clip);
-  EXPECT_TRUE(Closed(t.mesh));
+  EXPECT_TRUE(ClosedAndOriented(t.mesh));
   EXPECT_NEAR(Volume(t.mesh), 4.0, 1e-14);
   EXPECT_TRUE(t.exact);
   // A circle of radius 2: the inner and outer meshes bracket the cylinder, within the bound.
@@ -259,8 +242,8 @@ TEST(LinearExtrude, TessellatesConvexPolygonsAndEllipses) {
     const int n = 8 << level;
     const Tessellation in = Tessellate(cyl, level, TessellationSide::kInner, clip);
     const Tessellation out = Tessellate(cyl, level, TessellationSide::kOuter, clip);
-    EXPECT_TRUE(Closed(in.mesh));
-    EXPECT_TRUE(Closed(out.mesh));
+    EXPECT_TRUE(ClosedAndOriented(in.mesh));
+    EXPECT_TRUE(ClosedAndOriented(out.mesh));
     EXPECT_LT(Volume(in.mesh), 4 * kPi);
     EXPECT_GT(Volume(out.mesh), 4 * kPi);
     EXPECT_NEAR(in.deviation, 2 * (1 - std::cos(kPi / n)), 1e-13);
@@ -300,10 +283,10 @@ TEST(RotateExtrude, TessellatesConvexPolygonsAndEllipses) {
     double gap[2] = {0, 0};
     for (int level : {0, 2}) {
       const Tessellation on = Tessellate(c.solid, level, TessellationSide::kOnSurface, clip);
-      EXPECT_TRUE(Closed(on.mesh));
+      EXPECT_TRUE(ClosedAndOriented(on.mesh));
       EXPECT_GT(on.deviation, 0);
       const Tessellation in = Tessellate(c.solid, level, TessellationSide::kInner, clip);
-      EXPECT_TRUE(Closed(in.mesh));
+      EXPECT_TRUE(ClosedAndOriented(in.mesh));
       EXPECT_LT(Volume(in.mesh), c.volume);
       for (const Vec3& v : in.mesh.vertices) EXPECT_TRUE(full.Contains(v)) << ToString(v);
       // The cone's outer profile would cross the axis: refused rather than wrong.
@@ -313,7 +296,7 @@ TEST(RotateExtrude, TessellatesConvexPolygonsAndEllipses) {
         continue;
       }
       const Tessellation out = Tessellate(c.solid, level, TessellationSide::kOuter, clip);
-      EXPECT_TRUE(Closed(out.mesh));
+      EXPECT_TRUE(ClosedAndOriented(out.mesh));
       EXPECT_GT(Volume(out.mesh), c.volume);
       gap[level / 2] = Volume(out.mesh) - Volume(in.mesh);
     }
