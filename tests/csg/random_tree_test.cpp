@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "csg/span_checks.h"
 #include "csg/tree.h"
 #include "primitives/box.h"
 #include "primitives/cone.h"
@@ -16,6 +17,8 @@
 
 namespace csgrt {
 namespace {
+
+using testing::SameSet;
 
 // A random solid leaf with parameters in about [-1.5, 1.5]^3.
 NodePtr RandomLeaf(std::mt19937_64& rng) {
@@ -94,15 +97,6 @@ TEST(RandomTrees, SpansAgreeWithContains) {
     }
   }
   EXPECT_GT(spans, 15000u);  // the trees are not mostly empty (about 0.25 spans per ray)
-}
-
-// Same t at every boundary (the leaves and faces may differ: A u B and B u A number their
-// leaves differently).
-::testing::AssertionResult SameSet(const SpanList& a, const SpanList& b) {
-  bool same = a.size() == b.size();
-  for (size_t k = 0; same && k < 2 * a.size(); ++k) same = a.BoundaryAt(k).t == b.BoundaryAt(k).t;
-  if (same) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << a.ToString() << " vs " << b.ToString();
 }
 
 TEST(RandomTrees, Laws) {

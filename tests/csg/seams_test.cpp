@@ -10,15 +10,19 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <string>
 
+#include "csg/span_checks.h"
 #include "csg/tree.h"
 #include "primitives/cone.h"
 #include "primitives/sphere.h"
 
 namespace csgrt {
 namespace {
+
+using testing::SameSet;
 
 constexpr int kRays = 3000;
 
@@ -87,9 +91,28 @@ Stack MakeStack(const Config& c, bool tilted) {
   return Stack{base, c.scale, c.scale, tilt};
 }
 
-size_t CountSpans(const CsgTree& tree, const Ray& r, SpanList& out, EvalScratch& s) {
-  tree.Spans(r, TRange{-kInf, kInf}, out, s);
-  return out.size();
+// Of kRays rays that makeRay draws from a generator seeded with seed (a ray it leaves out is
+// not shot), how many do not have `expected` spans through tree, and the first wrong list.
+struct Miscount {
+  int wrong = 0;
+  std::string first;
+};
+template <class RayFn>
+Miscount CountWrongSpans(const CsgTree& tree, size_t expected, uint64_t seed, RayFn makeRay) {
+  std::mt19937_64 rng(seed);
+  EvalScratch s;
+  SpanList out;
+  Miscount m;
+  for (int i = 0; i < kRays; ++i) {
+    const std::optional<Ray> ray = makeRay(rng);
+    if (!ray) continue;
+    tree.Spans(*ray, TRange{-kInf, kInf}, out, s);
+    if (out.size() != expected) {
+      if (!m.wrong) m.first = out.ToString();
+      ++m.wrong;
+    }
+  }
+  return m;
 }
 
 TEST(Seams, StackedCylindersUnionIsOneSpan) {
@@ -97,21 +120,12 @@ TEST(Seams, StackedCylindersUnionIsOneSpan) {
     for (bool tilted : {false, true}) {
       const Stack st = MakeStack(c, tilted);
       const CsgTree tree(*MakeUnion(Nodes(st.A(), st.B(0))));
-      std::mt19937_64 rng(41);
-      EvalScratch s;
-      SpanList out;
-      int wrong = 0;
-      std::string first;
-      for (int i = 0; i < kRays; ++i) {
+      const Miscount m = CountWrongSpans(tree, 1, 41, [&](std::mt19937_64& rng) {
         // Through the shared face (well inside the disc), obliquely: the seam's worst case.
         const Vec3 p = RandomInDisc(rng, st.base.x(), st.base.y(), 0.9 * st.r, st.base.z() + st.h);
-        const Ray ray{st.At(p), st.tilt.Vector(RandomDirection(rng, 0.05))};
-        if (CountSpans(tree, ray, out, s) != 1) {
-          if (!wrong) first = out.ToString();
-          ++wrong;
-        }
-      }
-      EXPECT_EQ(wrong, 0) << c.Name() << T(tilted) << ": " << first;
+        return Ray{st.At(p), st.tilt.Vector(RandomDirection(rng, 0.05))};
+      });
+      EXPECT_EQ(m.wrong, 0) << c.Name() << T(tilted) << ": " << m.first;
     }
 }
 
@@ -128,20 +142,11 @@ TEST(Seams, StackedConesUnionIsOneSpan) {
           Transformed(P(std::make_shared<Cone>(Vec3::Zero(), Vec3(0, 0, 0.8 * st.h), R / 2, 0)),
                       st.tilt * Transform::Translate(st.base + Vec3(0, 0, st.h)));
       const CsgTree tree(*MakeUnion(Nodes(std::move(a), std::move(b))));
-      std::mt19937_64 rng(42);
-      EvalScratch s;
-      SpanList out;
-      int wrong = 0;
-      std::string first;
-      for (int i = 0; i < kRays; ++i) {
+      const Miscount m = CountWrongSpans(tree, 1, 42, [&](std::mt19937_64& rng) {
         const Vec3 p = RandomInDisc(rng, st.base.x(), st.base.y(), 0.45 * R, st.base.z() + st.h);
-        const Ray ray{st.At(p), st.tilt.Vector(RandomDirection(rng, 0.05))};
-        if (CountSpans(tree, ray, out, s) != 1) {
-          if (!wrong) first = out.ToString();
-          ++wrong;
-        }
-      }
-      EXPECT_EQ(wrong, 0) << c.Name() << T(tilted) << ": " << first;
+        return Ray{st.At(p), st.tilt.Vector(RandomDirection(rng, 0.05))};
+      });
+      EXPECT_EQ(m.wrong, 0) << c.Name() << T(tilted) << ": " << m.first;
     }
 }
 
@@ -155,20 +160,11 @@ TEST(Seams, TallCylinderMinusStackedCylindersIsEmpty) {
       auto t = Transformed(
           P(std::make_shared<Cone>(st.base, st.base + Vec3(0, 0, 2 * st.h), st.r, st.r)), st.tilt);
       const CsgTree tree(*MakeDifference(Nodes(std::move(t), wide.A(), wide.B(0))));
-      std::mt19937_64 rng(43);
-      EvalScratch s;
-      SpanList out;
-      int wrong = 0;
-      std::string first;
-      for (int i = 0; i < kRays; ++i) {
+      const Miscount m = CountWrongSpans(tree, 0, 43, [&](std::mt19937_64& rng) {
         const Vec3 p = RandomInDisc(rng, st.base.x(), st.base.y(), 0.9 * st.r, st.base.z() + st.h);
-        const Ray ray{st.At(p), st.tilt.Vector(RandomDirection(rng, 0.05))};
-        if (CountSpans(tree, ray, out, s) != 0) {
-          if (!wrong) first = out.ToString();
-          ++wrong;
-        }
-      }
-      EXPECT_EQ(wrong, 0) << c.Name() << T(tilted) << ": " << first;
+        return Ray{st.At(p), st.tilt.Vector(RandomDirection(rng, 0.05))};
+      });
+      EXPECT_EQ(m.wrong, 0) << c.Name() << T(tilted) << ": " << m.first;
     }
 }
 
@@ -186,23 +182,16 @@ TEST(Seams, RealGapOfOneMillionthStaysAGap) {
       auto t = Transformed(
           P(std::make_shared<Cone>(st.base, st.base + Vec3(0, 0, 2 * st.h), st.r, st.r)), st.tilt);
       const CsgTree diff(*MakeDifference(Nodes(std::move(t), wide.A(), wide.B(gap))));
-      std::mt19937_64 rng(44);
-      EvalScratch s;
-      SpanList out;
-      int wrongUnion = 0, wrongDiff = 0;
-      std::string first;
-      for (int i = 0; i < kRays; ++i) {
+      // Both trees on the same rays (the same seed).
+      const auto throughTheGap = [&](std::mt19937_64& rng) {
         const Vec3 p =
             RandomInDisc(rng, st.base.x(), st.base.y(), 0.9 * st.r, st.base.z() + st.h + gap / 2);
-        const Ray ray{st.At(p), st.tilt.Vector(RandomDirection(rng, 0.1))};
-        if (CountSpans(uni, ray, out, s) != 2) {
-          if (!wrongUnion) first = out.ToString();
-          ++wrongUnion;
-        }
-        if (CountSpans(diff, ray, out, s) != 1) ++wrongDiff;
-      }
-      EXPECT_EQ(wrongUnion, 0) << c.Name() << T(tilted) << ": " << first;
-      EXPECT_EQ(wrongDiff, 0) << c.Name() << T(tilted);
+        return Ray{st.At(p), st.tilt.Vector(RandomDirection(rng, 0.1))};
+      };
+      const Miscount u = CountWrongSpans(uni, 2, 44, throughTheGap);
+      const Miscount d = CountWrongSpans(diff, 1, 44, throughTheGap);
+      EXPECT_EQ(u.wrong, 0) << c.Name() << T(tilted) << ": " << u.first;
+      EXPECT_EQ(d.wrong, 0) << c.Name() << T(tilted);
     }
 }
 
@@ -214,22 +203,14 @@ TEST(Seams, SphereMinusSameSphereBuiltDifferentlyIsEmpty) {
     auto b = Transformed(P(std::make_shared<Sphere>(Vec3::Zero(), 1)),
                          Transform::Translate(centre) * Transform::Scale(Vec3::Constant(R)));
     const CsgTree tree(*MakeDifference(Nodes(std::move(a), std::move(b))));
-    std::mt19937_64 rng(45);
     std::uniform_real_distribution<double> u(-0.95, 0.95);
-    EvalScratch s;
-    SpanList out;
-    int wrong = 0;
-    std::string first;
-    for (int i = 0; i < kRays; ++i) {
-      Vec3 q(u(rng), u(rng), u(rng));
-      if (q.norm() > 0.95) continue;
-      const Ray ray{centre + R * q, RandomDirection(rng, 0)};
-      if (CountSpans(tree, ray, out, s) != 0) {
-        if (!wrong) first = out.ToString();
-        ++wrong;
-      }
-    }
-    EXPECT_EQ(wrong, 0) << c.Name() << ": " << first;
+    const Miscount m =
+        CountWrongSpans(tree, 0, 45, [&](std::mt19937_64& rng) -> std::optional<Ray> {
+          Vec3 q(u(rng), u(rng), u(rng));
+          if (q.norm() > 0.95) return std::nullopt;
+          return Ray{centre + R * q, RandomDirection(rng, 0)};
+        });
+    EXPECT_EQ(m.wrong, 0) << c.Name() << ": " << m.first;
   }
 }
 
@@ -327,13 +308,6 @@ SpanList JitteredList(std::mt19937_64& rng, uint32_t firstLeaf) {
     t = b + step(rng);
   }
   return l;
-}
-
-::testing::AssertionResult SameSet(const SpanList& a, const SpanList& b) {
-  bool same = a.size() == b.size();
-  for (size_t k = 0; same && k < 2 * a.size(); ++k) same = a.BoundaryAt(k).t == b.BoundaryAt(k).t;
-  if (same) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << a.ToString() << " vs " << b.ToString();
 }
 
 TEST(Seams, MergeLawsWithErrorBounds) {

@@ -7,9 +7,12 @@
 #include <random>
 
 #include "csg/base/span.h"
+#include "csg/span_checks.h"
 
 namespace csgrt {
 namespace {
+
+using testing::SameSet;
 
 SpanList RandomList(std::mt19937_64& rng, uint32_t leaf) {
   std::uniform_int_distribution<int> count(0, 5), step(1, 4), start(-8, 2);
@@ -22,13 +25,6 @@ SpanList RandomList(std::mt19937_64& rng, uint32_t leaf) {
     t = b + step(rng) - 1;
   }
   return l;
-}
-
-::testing::AssertionResult SameSet(const SpanList& a, const SpanList& b) {
-  bool same = a.size() == b.size();
-  for (size_t k = 0; same && k < 2 * a.size(); ++k) same = a.BoundaryAt(k).t == b.BoundaryAt(k).t;
-  if (same) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << a.ToString() << " vs " << b.ToString();
 }
 
 TEST(SpanLaws, OnRandomLists) {
