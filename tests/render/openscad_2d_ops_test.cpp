@@ -6,9 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <functional>
-#include <random>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -16,6 +14,7 @@
 #include "csg/base/input_error.h"
 #include "csg/tree.h"
 #include "primitives/profile/profile2d.h"
+#include "render/openscad_exact_rays.h"
 #include "render/openscad_test_helpers.h"
 #include "render/readers/mesh_io.h"
 #include "render/readers/openscad_csg.h"
@@ -29,35 +28,7 @@ namespace {
 // Random rays through [lo, hi]; every span end of csgrt's tree is a crossing of `inside`.
 void ExpectExact(const std::string& csg, const Membership& inside, const Vec3& lo, const Vec3& hi,
                  double tolerance, int rays = 300) {
-  SCOPED_TRACE(csg);
-  const CsgTree tree = CompileSceneTree(Csg(csg));
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(0, 1);
-  const Vec3 size = hi - lo;
-  const double scale = size.norm();
-  int compared = 0, nonEmpty = 0;
-  EvalScratch scratch;
-  for (int i = 0; i < rays; ++i) {
-    const Vec3 target = lo + size.cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
-    Vec3 dir(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
-    if (dir.norm() < 0.1) continue;
-    dir.normalize();
-    const Ray r{target - scale * dir, dir};
-    SpanList spans;
-    tree.Spans(r, TRange{0, 2 * scale}, spans, scratch);
-    const std::vector<double> want = Crossings(inside, r, 0, 2 * scale, 20000);
-    bool grazing = false;
-    for (size_t k = 1; k < want.size(); ++k) grazing |= want[k] - want[k - 1] < 1e-3 * scale;
-    if (grazing) continue;
-    ++compared;
-    nonEmpty += !want.empty();
-    ASSERT_EQ(spans.size() * 2, want.size())
-        << "ray " << i << " " << ToString(r.o) << " " << ToString(r.d) << ": " << spans.ToString();
-    for (size_t k = 0; k < want.size(); ++k)
-      EXPECT_NEAR(spans.BoundaryAt(k).t, want[k], tolerance) << "ray " << i << " end " << k;
-  }
-  EXPECT_GT(compared, rays * 8 / 10);
-  EXPECT_GT(nonEmpty, compared / 5) << "too few rays hit the solid to test it";
+  ExpectExactAlongRays(csg, inside, lo, hi, tolerance, rays, 7);
 }
 
 // The minimum of a convex function on [0, 1] (golden-section search to the doubles).
@@ -75,17 +46,6 @@ double SegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
   const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
   return (p - a - t * ab).norm();
-}
-
-bool InPolygon(const std::vector<Vec2>& poly, const Vec2& p) {  // even-odd
-  bool in = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2 &a = poly[i], &b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
-      in = !in;
-  }
-  return in;
 }
 
 // Within r of the polygon (inside it, or near an edge).

@@ -4,15 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <functional>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "csg/base/input_error.h"
 #include "csg/tree.h"
 #include "primitives/profile/profile2d.h"
+#include "render/openscad_exact_rays.h"
 #include "render/openscad_test_helpers.h"
 #include "render/readers/mesh_io.h"
 #include "render/readers/openscad_csg.h"
@@ -28,17 +27,6 @@ double DegreesOf(double y, double x) {
   return a < 0 ? a + 360 : a;
 }
 
-bool InPolygon(const std::vector<Vec2>& poly, const Vec2& p) {  // even-odd
-  bool in = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2 &a = poly[i], &b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
-      in = !in;
-  }
-  return in;
-}
-
 struct ExactCase {
   std::string csg;
   Membership inside;
@@ -47,38 +35,9 @@ struct ExactCase {
 };
 
 // Random rays through the box; each span end of csgrt's tree equals a crossing of the membership
-// function. Rays that graze a surface (a crossing pair within 1e-3 of the box) are skipped and
-// counted.
+// function (openscad_exact_rays.h).
 void ExpectExact(const ExactCase& c, int rays = 400, uint32_t seed = 1) {
-  SCOPED_TRACE(c.csg);
-  const CsgTree tree = CompileSceneTree(Csg(c.csg));
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  const Vec3 size = c.box.hi - c.box.lo;
-  const double scale = size.norm();
-  int compared = 0, nonEmpty = 0;
-  EvalScratch scratch;
-  for (int i = 0; i < rays; ++i) {
-    const Vec3 target = c.box.lo + size.cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
-    Vec3 dir(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
-    if (dir.norm() < 0.1) continue;
-    dir.normalize();
-    const Ray r{target - scale * dir, dir};
-    SpanList spans;
-    tree.Spans(r, TRange{0, 2 * scale}, spans, scratch);
-    const std::vector<double> want = Crossings(c.inside, r, 0, 2 * scale, 20000);
-    bool grazing = false;
-    for (size_t k = 1; k < want.size(); ++k) grazing |= want[k] - want[k - 1] < 1e-3 * scale;
-    if (grazing) continue;
-    ++compared;
-    nonEmpty += !want.empty();
-    ASSERT_EQ(spans.size() * 2, want.size())
-        << "ray " << i << " " << ToString(r.o) << " " << ToString(r.d) << ": " << spans.ToString();
-    for (size_t k = 0; k < want.size(); ++k)
-      EXPECT_NEAR(spans.BoundaryAt(k).t, want[k], c.tolerance) << "ray " << i << " end " << k;
-  }
-  EXPECT_GT(compared, rays * 8 / 10);
-  EXPECT_GT(nonEmpty, compared / 5) << "too few rays hit the solid to test it";
+  ExpectExactAlongRays(c.csg, c.inside, c.box.lo, c.box.hi, c.tolerance, rays, seed);
 }
 
 Bounds3 Box(const Vec3& lo, const Vec3& hi) {
