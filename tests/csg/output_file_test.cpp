@@ -18,12 +18,15 @@
 #include <vector>
 
 #include "csg/output_failures.h"
+#include "csg/read_back.h"
 
 namespace csgrt {
 namespace {
 
 namespace fs = std::filesystem;
 using testing::FileSizeLimit;
+using testing::Listing;
+using testing::Slurp;
 using testing::SmallTmpfs;
 
 fs::path FreshDir(const std::string& name) {
@@ -33,19 +36,7 @@ fs::path FreshDir(const std::string& name) {
   return d;
 }
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
-
 void Put(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
-
-std::vector<std::string> Listing(const fs::path& d) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(d)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 // Bytes that are not all alike, so a truncated or shifted copy cannot pass for the original.
 std::string Pattern(size_t n, unsigned seed) {

@@ -14,23 +14,14 @@
 
 #include "csg/reference/check.h"
 #include "tests/csg/output_failures.h"
+#include "tests/csg/read_back.h"
 
 namespace csgrt::reference {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
-
-std::vector<std::string> Listing(const fs::path& d) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(d)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+using csgrt::testing::Listing;
+using csgrt::testing::Slurp;
 
 bool HaveMatplotlib() {
   return std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "csg/output_failures.h"
+#include "csg/read_back.h"
 #include "render/image/image_io.h"
 #include "render/image/image_module.h"
 #include "render/test_images.h"
@@ -20,21 +21,10 @@ namespace csgrt {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::Listing;
+using testing::Slurp;
 
 fs::path TestDir(const std::string& name) { return FreshTestDir("image_io", name); }
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
-
-// Files in a folder other than the given ones: what a failed write could leave behind.
-std::vector<std::string> Listing(const fs::path& d) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(d)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 TEST(ImageIo, FormatsByExtension) {
   ImageFormat f;

@@ -19,6 +19,7 @@
 #include <tuple>
 #include <vector>
 
+#include "csg/read_back.h"
 #include "primitives/box.h"
 #include "primitives/halfspace.h"
 #include "primitives/sphere.h"
@@ -35,6 +36,7 @@ namespace csgrt::mitgrid {
 namespace {
 
 namespace fs = std::filesystem;
+using csgrt::testing::Slurp;
 using Cells = std::set<std::tuple<int, int, int>>;
 
 Cells Occupied(const Grid& g) {
@@ -337,11 +339,6 @@ struct CmdResult {
   int status = -1;
   std::string err;
 };
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
 
 CmdResult Csgrt(const std::vector<std::string>& args, const fs::path& dir) {
   const fs::path err = dir / "stderr.txt";

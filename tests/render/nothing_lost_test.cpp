@@ -14,28 +14,19 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
-#include <set>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "csg/output_failures.h"
+#include "csg/read_back.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
-
-std::set<std::string> Listing(const fs::path& dir) {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-  return names;
-}
+using csgrt::testing::Listing;
+using csgrt::testing::Slurp;
 
 // A scene with shading and a shadow, so every pixel costs primary and shadow rays.
 const char* kScene = R"({
@@ -165,7 +156,7 @@ TEST_F(NothingLost, InterruptKeepsTheEarlierOutputAndLeavesNoTempFile) {
     EXPECT_NE(Stderr().find("interrupted; " + out.string() + " left as it was"), std::string::npos)
         << Stderr();
     EXPECT_EQ(Slurp(out), earlier);
-    EXPECT_EQ(Listing(dir_ / "out"), std::set<std::string>{"image.png"});
+    EXPECT_EQ(Listing(dir_ / "out"), std::vector<std::string>{"image.png"});
     // Stopping is prompt: tiles check the flag, nothing waits for the whole image.
     EXPECT_LT(seconds, 60) << "the render did not stop soon after the signal";
   }
@@ -193,14 +184,14 @@ TEST_F(NothingLost, FinishedRenderReplacesTheOutputByRenameAndWritesNothingElse)
       << Stderr();
   EXPECT_EQ(Slurp(dir_ / "out" / "old-link"), "old");
   EXPECT_EQ(Slurp(out).substr(1, 3), "PNG");
-  EXPECT_EQ(Listing(dir_ / "out"), (std::set<std::string>{"image.png", "old-link"}));
+  EXPECT_EQ(Listing(dir_ / "out"), (std::vector<std::string>{"image.png", "old-link"}));
   // Nothing in the working folder or beside the scene.
   EXPECT_TRUE(Listing(dir_ / "cwd").empty());
-  EXPECT_EQ(Listing(dir_ / "scenes"), std::set<std::string>{"scene.json"});
+  EXPECT_EQ(Listing(dir_ / "scenes"), std::vector<std::string>{"scene.json"});
   // A relative output is relative to the working folder, and only it is written.
   ASSERT_EQ(Run({"render", scene_, "-o", "rel.tga", "--imgsize", "8,8"}, dir_ / "cwd"), 0)
       << Stderr();
-  EXPECT_EQ(Listing(dir_ / "cwd"), std::set<std::string>{"rel.tga"});
+  EXPECT_EQ(Listing(dir_ / "cwd"), std::vector<std::string>{"rel.tga"});
 }
 
 // The output is checked before the scene is even read: a scene path that does not exist would
@@ -225,7 +216,7 @@ TEST_F(NothingLost, BadOutputFolderFailsBeforeTheRender) {
   fs::create_directories(dir_ / "out" / "folder.png");
   EXPECT_EQ(Run({"render", noScene, "-o", (dir_ / "out" / "folder.png").string()}, dir_), 2);
   EXPECT_NE(Stderr().find("is a folder"), std::string::npos) << Stderr();
-  EXPECT_EQ(Listing(dir_ / "out"), std::set<std::string>{"folder.png"});
+  EXPECT_EQ(Listing(dir_ / "out"), std::vector<std::string>{"folder.png"});
   EXPECT_TRUE(fs::is_empty(dir_ / "out" / "folder.png"));
 }
 
@@ -266,7 +257,7 @@ TEST_F(NothingLost, MissingImageModuleKeepsTheEarlierOutput) {
   EXPECT_NE(Stderr().find("cannot load csgrt's image module"), std::string::npos) << Stderr();
   EXPECT_NE(Stderr().find(missing + " (no such file)"), std::string::npos) << Stderr();
   EXPECT_EQ(Slurp(out), "an earlier render");
-  EXPECT_EQ(Listing(dir_ / "out"), std::set<std::string>{"image.png"});
+  EXPECT_EQ(Listing(dir_ / "out"), std::vector<std::string>{"image.png"});
 }
 
 // A write that fails mid-file (a file-size limit, any user) is status 2 for every format, the

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "csg/base/input_error.h"
+#include "csg/read_back.h"
 #include "render/readers/openscad_scad.h"
 #include "render/readers/scene_load.h"
 #include "render/scratch_files.h"
@@ -27,11 +28,7 @@ namespace csgrt {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
+using testing::Slurp;
 
 size_t Count(const std::string& text, const std::string& what) {
   size_t n = 0;

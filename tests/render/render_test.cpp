@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "csg/read_back.h"
 #include "golden/test_scenes.h"
 #include "render/image/image_io.h"
 #include "render/renderer.h"
@@ -628,11 +629,6 @@ struct Captured {
   int status = -1;
   std::string out, err;
 };
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
 
 // Runs csgrt with stdout and stderr captured (in files of io, a folder of their own).
 Captured RunCapturing(const std::vector<std::string>& args, const fs::path& io) {

@@ -9,28 +9,19 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
-#include <set>
 #include <string>
 
 #include "csg/base/output_file.h"
 #include "csg/output_failures.h"
+#include "csg/read_back.h"
 #include "render/readers/mesh_io.h"
 
 namespace csgrt {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
-
-std::set<std::string> Listing(const fs::path& dir) {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-  return names;
-}
+using testing::Listing;
+using testing::Slurp;
 
 fs::path TestDir(const std::string& name) {
   const fs::path d =
@@ -64,7 +55,7 @@ void ExpectEveryFormatKeepsTheEarlierFile(
   for (const char* ext : {".obj", ".off", ".stl"}) {
     const fs::path path = dir / (std::string("mesh") + ext);
     std::ofstream(path, std::ios::binary) << "an earlier mesh";
-    const std::set<std::string> before = Listing(dir);
+    const std::vector<std::string> before = Listing(dir);
     std::string error;
     bool threw = false;
     // Nothing is printed while writes fail: the test log may be a file under the same limit.
