@@ -22,7 +22,13 @@
 namespace csgrt {
 namespace {
 
+using testing::DeMorganForUnion;
+using testing::DifferenceIsIntersectionWithComplement;
+using testing::IntersectionAssociates;
+using testing::IntersectionCommutes;
 using testing::SameSet;
+using testing::UnionAssociates;
+using testing::UnionCommutes;
 
 constexpr int kRays = 3000;
 
@@ -313,38 +319,19 @@ SpanList JitteredList(std::mt19937_64& rng, uint32_t firstLeaf) {
 TEST(Seams, MergeLawsWithErrorBounds) {
   std::mt19937_64 rng(47);
   const TRange whole{-kInf, kInf};
-  SpanList x, y, t1, t2, ca, cb;
+  SpanList x, y, t1, t2;
   int fused = 0, assocUnion = 0, assocInter = 0, nary = 0;
   const int n = 20000;
   for (int it = 0; it < n; ++it) {
     const SpanList a = JitteredList(rng, 1), b = JitteredList(rng, 3), c = JitteredList(rng, 5);
     const std::string where = "iteration " + std::to_string(it);
-    Union(a, b, x);
-    Union(b, a, y);
-    ASSERT_TRUE(SameSet(x, y)) << "A u B; " << where;
-    Intersection(a, b, x);
-    Intersection(b, a, y);
-    ASSERT_TRUE(SameSet(x, y)) << "A n B; " << where;
-    Union(a, b, t1);
-    Union(t1, c, x);
-    Union(b, c, t2);
-    Union(a, t2, y);
-    if (!SameSet(x, y)) ++assocUnion;
-    Intersection(a, b, t1);
-    Intersection(t1, c, x);
-    Intersection(b, c, t2);
-    Intersection(a, t2, y);
-    if (!SameSet(x, y)) ++assocInter;
+    ASSERT_TRUE(UnionCommutes(a, b)) << where;
+    ASSERT_TRUE(IntersectionCommutes(a, b)) << where;
+    if (!UnionAssociates(a, b, c)) ++assocUnion;
+    if (!IntersectionAssociates(a, b, c)) ++assocInter;
     // De Morgan and A - B = A n not B hold exactly: complement turns gaps into spans.
-    Complement(a, whole, ca);
-    Complement(b, whole, cb);
-    Union(a, b, t1);
-    Complement(t1, whole, x);
-    Intersection(ca, cb, y);
-    ASSERT_TRUE(SameSet(x, y)) << "not(A u B); " << where;
-    Difference(a, b, x);
-    Intersection(a, cb, y);
-    ASSERT_TRUE(SameSet(x, y)) << "A - B; " << where;
+    ASSERT_TRUE(DeMorganForUnion(a, b)) << where;
+    ASSERT_TRUE(DifferenceIsIntersectionWithComplement(a, b, whole)) << where;
     // The n-ary union agrees with the pairwise one.
     const SpanList* lists[] = {&a, &b, &c};
     std::vector<UnionEvent> events;

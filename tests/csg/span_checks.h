@@ -1,4 +1,5 @@
-// Comparing span lists in the csg tests (span laws, seams, random trees).
+// Comparing span lists in the csg tests (span laws, seams, random trees), and the laws of the
+// span algebra that the list tests check on their own kinds of random lists.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -14,6 +15,71 @@ inline ::testing::AssertionResult SameSet(const SpanList& a, const SpanList& b) 
   for (size_t k = 0; same && k < 2 * a.size(); ++k) same = a.BoundaryAt(k).t == b.BoundaryAt(k).t;
   if (same) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << a.ToString() << " vs " << b.ToString();
+}
+
+// Each law computes one set two ways; on failure the message names the law and both lists.
+inline ::testing::AssertionResult Law(const char* name, const SpanList& x, const SpanList& y) {
+  ::testing::AssertionResult same = SameSet(x, y);
+  if (same) return same;
+  return ::testing::AssertionFailure() << name << ": " << same.message();
+}
+
+inline ::testing::AssertionResult UnionCommutes(const SpanList& a, const SpanList& b) {
+  SpanList x, y;
+  Union(a, b, x);
+  Union(b, a, y);
+  return Law("A u B = B u A", x, y);
+}
+
+inline ::testing::AssertionResult IntersectionCommutes(const SpanList& a, const SpanList& b) {
+  SpanList x, y;
+  Intersection(a, b, x);
+  Intersection(b, a, y);
+  return Law("A n B = B n A", x, y);
+}
+
+inline ::testing::AssertionResult UnionAssociates(const SpanList& a, const SpanList& b,
+                                                  const SpanList& c) {
+  SpanList t1, t2, x, y;
+  Union(a, b, t1);
+  Union(t1, c, x);
+  Union(b, c, t2);
+  Union(a, t2, y);
+  return Law("(A u B) u C = A u (B u C)", x, y);
+}
+
+inline ::testing::AssertionResult IntersectionAssociates(const SpanList& a, const SpanList& b,
+                                                         const SpanList& c) {
+  SpanList t1, t2, x, y;
+  Intersection(a, b, t1);
+  Intersection(t1, c, x);
+  Intersection(b, c, t2);
+  Intersection(a, t2, y);
+  return Law("(A n B) n C = A n (B n C)", x, y);
+}
+
+// not(A u B) = not A n not B, on the whole line.
+inline ::testing::AssertionResult DeMorganForUnion(const SpanList& a, const SpanList& b) {
+  const TRange whole{-kInf, kInf};
+  SpanList t, ca, cb, x, y;
+  Union(a, b, t);
+  Complement(t, whole, x);
+  Complement(a, whole, ca);
+  Complement(b, whole, cb);
+  Intersection(ca, cb, y);
+  return Law("not(A u B) = not A n not B", x, y);
+}
+
+// A - B = A n not B within range (A clipped to it; the whole line leaves A as it is).
+inline ::testing::AssertionResult DifferenceIsIntersectionWithComplement(const SpanList& a,
+                                                                         const SpanList& b,
+                                                                         TRange range) {
+  SpanList ac = a, cb, x, y;
+  ac.Clip(range);
+  Difference(ac, b, x);
+  Complement(b, range, cb);
+  Intersection(ac, cb, y);
+  return Law("A - B = A n not B", x, y);
 }
 
 }  // namespace csgrt::testing

@@ -12,7 +12,13 @@
 namespace csgrt {
 namespace {
 
+using testing::DeMorganForUnion;
+using testing::DifferenceIsIntersectionWithComplement;
+using testing::IntersectionAssociates;
+using testing::IntersectionCommutes;
 using testing::SameSet;
+using testing::UnionAssociates;
+using testing::UnionCommutes;
 
 SpanList RandomList(std::mt19937_64& rng, uint32_t leaf) {
   std::uniform_int_distribution<int> count(0, 5), step(1, 4), start(-8, 2);
@@ -36,44 +42,23 @@ TEST(SpanLaws, OnRandomLists) {
     const SpanList a = RandomList(rng, 1), b = RandomList(rng, 2), c = RandomList(rng, 3);
     const std::string where = "seed " + std::to_string(seed) + " iteration " + std::to_string(it);
     // Associativity of union and intersection.
-    Union(a, b, t1);
-    Union(t1, c, x);
-    Union(b, c, t2);
-    Union(a, t2, y);
-    ASSERT_TRUE(SameSet(x, y)) << "(A u B) u C; " << where;
-    Intersection(a, b, t1);
-    Intersection(t1, c, x);
-    Intersection(b, c, t2);
-    Intersection(a, t2, y);
-    ASSERT_TRUE(SameSet(x, y)) << "(A n B) n C; " << where;
+    ASSERT_TRUE(UnionAssociates(a, b, c)) << where;
+    ASSERT_TRUE(IntersectionAssociates(a, b, c)) << where;
     // Commutativity.
-    Union(a, b, x);
-    Union(b, a, y);
-    ASSERT_TRUE(SameSet(x, y)) << "A u B; " << where;
-    Intersection(a, b, x);
-    Intersection(b, a, y);
-    ASSERT_TRUE(SameSet(x, y)) << "A n B; " << where;
+    ASSERT_TRUE(UnionCommutes(a, b)) << where;
+    ASSERT_TRUE(IntersectionCommutes(a, b)) << where;
     // Idempotence.
     Union(a, a, x);
     ASSERT_TRUE(SameSet(x, a)) << "A u A; " << where;
     Intersection(a, a, x);
     ASSERT_TRUE(SameSet(x, a)) << "A n A; " << where;
     // A - B = A n not B, in a finite window and on the whole line.
-    for (TRange range : {whole, TRange{-3, 5}}) {
-      SpanList ac = a;
-      ac.Clip(range);
-      Difference(ac, b, x);
-      Complement(b, range, cb);
-      Intersection(ac, cb, y);
-      ASSERT_TRUE(SameSet(x, y)) << "A - B; " << where;
-    }
+    for (TRange range : {whole, TRange{-3, 5}})
+      ASSERT_TRUE(DifferenceIsIntersectionWithComplement(a, b, range)) << where;
     // De Morgan, both forms, and the complement's involution.
+    ASSERT_TRUE(DeMorganForUnion(a, b)) << where;
     Complement(a, whole, ca);
     Complement(b, whole, cb);
-    Union(a, b, t1);
-    Complement(t1, whole, x);
-    Intersection(ca, cb, y);
-    ASSERT_TRUE(SameSet(x, y)) << "not(A u B); " << where;
     Intersection(a, b, t1);
     Complement(t1, whole, x);
     Union(ca, cb, y);
