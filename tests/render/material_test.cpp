@@ -17,6 +17,7 @@
 
 #include "csg/base/input_error.h"
 #include "perlin_reference.h"
+#include "render/located_errors.h"
 #include "render/readers/scene_json.h"
 #include "scratch_files.h"
 
@@ -349,17 +350,8 @@ void ExpectErrorAt(const std::string& text, const std::string& at, const std::st
   SCOPED_TRACE(text);
   const auto e = ErrorOf(text);
   ASSERT_TRUE(e.has_value()) << "no error";
-  const size_t off = text.find(at);
-  ASSERT_NE(off, std::string::npos) << "test bug: " << at;
-  int line = 1, column = 1;
-  for (size_t i = 0; i < off; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
+  const auto [line, column] = testing::LineColumnOf(text, at);
+  ASSERT_GT(line, 0) << "test bug: " << at;
   EXPECT_EQ(e->line(), line) << e->what();
   EXPECT_EQ(e->column(), column) << e->what();
   EXPECT_NE(e->message().find(part), std::string::npos) << e->what();

@@ -8,6 +8,7 @@
 
 #include "csg/base/input_error.h"
 #include "csg/tree.h"
+#include "render/located_errors.h"
 #include "render/readers/mit6837.h"
 #include "render/readers/scene_load.h"
 #include "render/renderer.h"
@@ -249,14 +250,7 @@ TEST(Mit6837Materials, EveryFieldLandsInItsMaterialField) {
 }
 
 void ExpectError(const std::string& text, int line, int col, const std::string& part) {
-  try {
-    Mit(text);
-    ADD_FAILURE() << "no error for:\n" << text;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.line(), line) << e.what();
-    EXPECT_EQ(e.column(), col) << e.what();
-    EXPECT_NE(e.message().find(part), std::string::npos) << e.what();
-  }
+  testing::ExpectInputErrorAt([&] { Mit(text); }, text, line, col, part);
 }
 
 // The course's Marble is v material1 + (1 - v) material2 with v = sin(frequency x + amplitude

@@ -9,6 +9,7 @@
 
 #include "csg/base/input_error.h"
 #include "csg/tree.h"
+#include "render/located_errors.h"
 #include "render/readers/mit6837.h"
 #include "render/readers/scene_load.h"
 #include "render/renderer.h"
@@ -26,14 +27,7 @@ const char* kHeader =
     "}\n";
 
 void ExpectError(const std::string& text, int line, int col, const std::string& part) {
-  try {
-    Mit(text);
-    ADD_FAILURE() << "no error for:\n" << text;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.line(), line) << e.what();
-    EXPECT_EQ(e.column(), col) << e.what();
-    EXPECT_NE(e.message().find(part), std::string::npos) << e.what();
-  }
+  testing::ExpectInputErrorAt([&] { Mit(text); }, text, line, col, part);
 }
 
 // The colour of the pixel that sees world point (x, y) through the scene's 10-wide orthographic

@@ -15,6 +15,7 @@
 #include "primitives/box.h"
 #include "primitives/sphere.h"
 #include "primitives/triangle.h"
+#include "render/located_errors.h"
 #include "render/readers/scene_json.h"
 #include "render/readers/scene_load.h"
 
@@ -22,6 +23,7 @@ namespace csgrt {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::LineColumnOf;
 
 std::optional<InputError> ErrorOf(const std::string& text, const LoadOptions& options = {}) {
   try {
@@ -30,23 +32,6 @@ std::optional<InputError> ErrorOf(const std::string& text, const LoadOptions& op
     return e;
   }
   return std::nullopt;
-}
-
-// Where `at` first occurs in text, as 1-based line and column (counted here, independently of
-// the reader's own conversion).
-std::pair<int, int> LineColumnOf(const std::string& text, const std::string& at) {
-  const size_t off = text.find(at);
-  if (off == std::string::npos) return {0, 0};
-  int line = 1, column = 1;
-  for (size_t i = 0; i < off; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return {line, column};
 }
 
 // Expects an InputError whose location is the first occurrence of `at` in the text (or, for an
