@@ -7,7 +7,7 @@
 #include <random>
 
 #include "primitives/linear_extrude.h"
-#include "primitives/mesh_checks.h"
+#include "primitives/test_meshes.h"
 #include "primitives/profile/profile_rings.h"
 #include "primitives/rotate_extrude.h"
 #include "primitives/tessellate.h"

@@ -7,7 +7,7 @@
 
 #include "primitives/cone.h"
 #include "primitives/linear_extrude.h"
-#include "primitives/mesh_checks.h"
+#include "primitives/test_meshes.h"
 #include "primitives/property_check.h"
 #include "primitives/rotate_extrude.h"
 #include "primitives/tessellate.h"

@@ -12,9 +12,12 @@
 
 #include "primitives/sphere.h"
 #include "property_check.h"
+#include "test_meshes.h"
 
 namespace csgrt {
 namespace {
+
+using testing::BoxMesh;
 
 // ---- Test meshes
 // ---------------------------------------------------------------------------------
@@ -70,21 +73,6 @@ PolyMesh Octahedron(double s) {
   m.vertices = {{s, 0, 0}, {-s, 0, 0}, {0, s, 0}, {0, -s, 0}, {0, 0, s}, {0, 0, -s}};
   m.triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
                  {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  return m;
-}
-
-// Axis-aligned box as 12 triangles.
-PolyMesh Cube(const Vec3& lo, const Vec3& hi) {
-  PolyMesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.push_back(
-        Vec3(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z()));
-  const uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    m.triangles.push_back({q[0], q[1], q[2]});
-    m.triangles.push_back({q[0], q[2], q[3]});
-  }
   return m;
 }
 
@@ -170,7 +158,7 @@ void ExpectWellFormed(const Mesh& mesh, const Ray& r, bool convex, std::vector<M
 // ----------------------------------------------------------------------------------
 
 TEST(MeshValidation, RejectsOpenNonManifoldAndBadIndices) {
-  PolyMesh open = Cube(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  PolyMesh open = BoxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
   open.triangles.pop_back();
   try {
     Mesh m(open);
@@ -178,25 +166,25 @@ TEST(MeshValidation, RejectsOpenNonManifoldAndBadIndices) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("not closed"), std::string::npos) << e.what();
   }
-  PolyMesh flippedOne = Cube(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  PolyMesh flippedOne = BoxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
   std::swap(flippedOne.triangles[3][1], flippedOne.triangles[3][2]);
   EXPECT_THROW(Mesh{flippedOne}, std::invalid_argument);
   // Two cubes sharing an edge ring: an edge used by four triangles.
-  PolyMesh doubled = Cube(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  PolyMesh doubled = BoxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
   const PolyMesh again = doubled;
   doubled.triangles.insert(doubled.triangles.end(), again.triangles.begin(), again.triangles.end());
   EXPECT_THROW(Mesh{doubled}, std::invalid_argument);
-  PolyMesh badIndex = Cube(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  PolyMesh badIndex = BoxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
   badIndex.triangles[0][1] = 8;
   EXPECT_THROW(Mesh{badIndex}, std::invalid_argument);
-  PolyMesh nan = Cube(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  PolyMesh nan = BoxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
   nan.vertices[2].x() = std::nan("");
   EXPECT_THROW(Mesh{nan}, std::invalid_argument);
   EXPECT_THROW(Mesh{PolyMesh{}}, std::invalid_argument);
 }
 
 TEST(MeshValidation, DropsRepeatedIndexTrianglesAndFlipsInsideOut) {
-  PolyMesh m = Cube(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  PolyMesh m = BoxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
   m.triangles.push_back({0, 0, 3});
   Mesh a(m);
   EXPECT_EQ(a.DroppedTriangles(), 1u);
@@ -216,7 +204,7 @@ TEST(MeshValidation, DropsRepeatedIndexTrianglesAndFlipsInsideOut) {
 // ------------------------------------------------------------------------------
 
 TEST(Mesh, CubeSpansFacesAndNormals) {
-  const Mesh m(Cube(Vec3(0, 0, 0), Vec3(2, 2, 2)));
+  const Mesh m(BoxMesh(Vec3(0, 0, 0), Vec3(2, 2, 2)));
   EXPECT_STREQ(m.Name(), "mesh");
   SpanList s;
   const Ray r{Vec3(0.5, 0.7, -3), Vec3(0, 0, 2)};
@@ -365,7 +353,7 @@ TEST(MeshAimed, IcosphereDiametersThroughVertexPairs) {
 // half-integer grid: through vertices, along and across edges, in face planes.
 TEST(MeshAimed, AxisAlignedRaysThroughIntegerMeshes) {
   const Mesh oct(Octahedron(2));
-  const Mesh cube(Cube(Vec3(0, 0, 0), Vec3(2, 2, 2)));
+  const Mesh cube(BoxMesh(Vec3(0, 0, 0), Vec3(2, 2, 2)));
   std::vector<Mesh::Crossing> c;
   SpanList s;
   int rays = 0, nonEmpty = 0, ambiguous = 0;
@@ -500,7 +488,7 @@ TEST(MeshRandom, NoLeaksOver100kRays) {
 // The shared property check (random rays and ranges, and as a transformed, mirrored tree leaf).
 TEST(MeshProperty, RandomRaysAndTransforms) {
   EXPECT_TRUE(testing::CheckSolidPrimitive(Mesh(BumpySphere(2, 5)), 21));
-  EXPECT_TRUE(testing::CheckSolidPrimitive(Mesh(Cube(Vec3(-1, 0, 2), Vec3(1, 3, 2.5))), 22));
+  EXPECT_TRUE(testing::CheckSolidPrimitive(Mesh(BoxMesh(Vec3(-1, 0, 2), Vec3(1, 3, 2.5))), 22));
   PolyMesh inner = Icosphere(1, 0.5);
   for (auto& t : inner.triangles) std::swap(t[1], t[2]);
   EXPECT_TRUE(testing::CheckSolidPrimitive(Mesh(Concat({Icosphere(2, 1.0), inner})), 23));
@@ -509,7 +497,7 @@ TEST(MeshProperty, RandomRaysAndTransforms) {
 // More crossings than the inline buffer: still right, and the fallback is counted.
 TEST(MeshRandom, ManyLayersUseTheHeapFallback) {
   std::vector<PolyMesh> cubes;
-  for (int i = 0; i < 40; ++i) cubes.push_back(Cube(Vec3(2 * i, 0, 0), Vec3(2 * i + 1, 1, 1)));
+  for (int i = 0; i < 40; ++i) cubes.push_back(BoxMesh(Vec3(2 * i, 0, 0), Vec3(2 * i + 1, 1, 1)));
   const Mesh m(Concat(cubes));
   const uint64_t before = Mesh::HeapFallbacks();
   SpanList s;

@@ -4,7 +4,6 @@
 // face must not count as a blocker.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -13,6 +12,7 @@
 
 #include "golden/test_scenes.h"
 #include "primitives/mesh.h"
+#include "primitives/test_meshes.h"
 #include "render/shadow_rays.h"
 
 namespace csgrt {
@@ -23,17 +23,7 @@ using namespace csgrt::testing;
 
 // A closed triangle mesh of the box [lo, hi] (outward, counter-clockwise).
 NodePtr MeshBoxNode(const Vec3& lo, const Vec3& hi) {
-  PolyMesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(),
-                            i & 4 ? hi.z() : lo.z());
-  const std::array<std::array<uint32_t, 4>, 6> quads = {
-      {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}}};
-  for (const auto& q : quads) {
-    m.triangles.push_back({q[0], q[1], q[2]});
-    m.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return MakePrimitive(std::make_shared<Mesh>(std::move(m)));
+  return MakePrimitive(std::make_shared<Mesh>(BoxMesh(lo, hi)));
 }
 
 // A scene around root, lit from above and from the side, seen obliquely from above.

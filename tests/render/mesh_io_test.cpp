@@ -12,20 +12,12 @@
 #include <limits>
 #include <sstream>
 
+#include "primitives/test_meshes.h"
+
 namespace csgrt {
 namespace {
 
-PolyMesh UnitCube() {
-  PolyMesh m;
-  for (int i = 0; i < 8; ++i) m.vertices.push_back(Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
-  const uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    m.triangles.push_back({q[0], q[1], q[2]});
-    m.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return m;
-}
+PolyMesh UnitCube() { return testing::BoxMesh(Vec3::Zero(), Vec3::Ones()); }
 
 // Triangles as coordinate triples, each rotated to start at its smallest vertex, sorted: equal
 // for meshes with the same oriented triangles whatever the vertex numbering.
@@ -44,7 +36,7 @@ std::vector<std::array<std::array<double, 3>, 3>> Canonical(const PolyMesh& m) {
 }
 
 std::string TempPath(const std::string& name) {
-  return (std::filesystem::path(testing::TempDir()) / ("csgrt_mesh_io_" + name)).string();
+  return (std::filesystem::path(::testing::TempDir()) / ("csgrt_mesh_io_" + name)).string();
 }
 
 // The error's line (and message) for bad input.
