@@ -39,15 +39,6 @@ namespace {
 using namespace testscenes;
 using namespace csgrt::testing;
 
-Image RenderImage(const Scene& scene, RenderMode mode, RenderSettings s = {},
-                  RenderStats* stats = nullptr) {
-  const CsgTree tree(*scene.root);
-  s.width = scene.width;
-  s.height = scene.height;
-  s.mode = mode;
-  return Renderer(scene, tree, s).Render(stats);
-}
-
 // The analytic first root of |o + t d - c| = r for unit d (t >= tmin), or inf.
 double SphereT(const Ray& r, const Vec3& c, double radius, double tmin) {
   const Vec3 f = r.o - c;

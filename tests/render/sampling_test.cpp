@@ -24,15 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace testscenes;
 
-Image RenderWith(const Scene& scene, RenderMode mode, RenderSettings s,
-                 RenderStats* stats = nullptr) {
-  const CsgTree tree(*scene.root);
-  s.width = scene.width;
-  s.height = scene.height;
-  s.mode = mode;
-  return Renderer(scene, tree, s).Render(stats);
-}
-
 // ---- samplers -----------------------------------------------------------------------------------
 
 TEST(Sampling, UniformSamplerIsARegularGridAtTheCellsCentres) {
@@ -215,13 +206,13 @@ TEST(Sampling, FilteredEdgeMatchesItsCoverage) {
   s.sampler = SamplerKind::kUniform;
   s.samples = 100;  // columns at 0.05, 0.15, ...: exactly 3 of 10 left of the edge
   // No filter: the pixel's own coverage.
-  Image img = RenderWith(scene, RenderMode::kNormal, s);
+  Image img = RenderImage(scene, RenderMode::kNormal, s);
   EXPECT_NEAR(img.At(10, 10)[2], 0.3, 1e-6);
   EXPECT_NEAR(img.At(9, 10)[2], 1, 1e-6);
   EXPECT_NEAR(img.At(11, 10)[2], 0, 1e-6);
   // A box of radius 1.5 spans pixels 9..11: 1.3 of its 3 units of width are covered.
   s.filter = Spec(FilterKind::kBox, 1.5);
-  img = RenderWith(scene, RenderMode::kNormal, s);
+  img = RenderImage(scene, RenderMode::kNormal, s);
   EXPECT_NEAR(img.At(10, 10)[2], 1.3 / 3, 1e-6);
   EXPECT_NEAR(img.At(11, 10)[2], 0.3 / 3, 1e-6);
   EXPECT_NEAR(img.At(12, 10)[2], 0, 1e-6);
@@ -229,7 +220,7 @@ TEST(Sampling, FilteredEdgeMatchesItsCoverage) {
   // 10 x 10 samples per pixel approach within a small error.
   for (const FilterSpec& f : {Spec(FilterKind::kTent, 1.7), Spec(FilterKind::kGaussian, 0.7)}) {
     s.filter = f;
-    img = RenderWith(scene, RenderMode::kNormal, s);
+    img = RenderImage(scene, RenderMode::kNormal, s);
     const ReconstructionFilter filter(f);
     for (int px : {8, 9, 10, 11}) {
       double covered = 0, total = 0;
@@ -262,7 +253,7 @@ TEST(Sampling, FiltersReproduceAConstantImage) {
       s.samples = 9;
       s.filter = f;
       s.tileSize = 7;
-      const Image img = RenderWith(scene, RenderMode::kColor, s);
+      const Image img = RenderImage(scene, RenderMode::kColor, s);
       for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x)
           for (int c = 0; c < 3; ++c)
@@ -283,10 +274,10 @@ TEST(Sampling, NormalizedWeightsSumToOne) {
   s.depthRangeGiven = true;
   s.depthNear = 0;
   s.depthFar = 40;
-  const Image plain = RenderWith(scene, RenderMode::kDistance, s);
+  const Image plain = RenderImage(scene, RenderMode::kDistance, s);
   for (const FilterSpec& f : {Spec(FilterKind::kTent, 1.4), Spec(FilterKind::kGaussian, 0.9)}) {
     s.filter = f;
-    const Image img = RenderWith(scene, RenderMode::kDistance, s);
+    const Image img = RenderImage(scene, RenderMode::kDistance, s);
     const int r = ReconstructionFilter(f).SupportRadius();
     for (int y = r; y < 16 - r; ++y)
       for (int x = r; x < 16 - r; ++x)
@@ -305,12 +296,12 @@ TEST(Sampling, ImagesAreTheSameForEveryThreadCountAndTileSize) {
   RenderStats stats;
   s.threads = 1;
   s.tileSize = 64;  // one tile: no margins
-  const Image one = RenderWith(scene, RenderMode::kColor, s, &stats);
+  const Image one = RenderImage(scene, RenderMode::kColor, s, &stats);
   EXPECT_EQ(stats.marginSamples, 0u);
   for (auto [threads, tile] : {std::pair{2, 7}, std::pair{3, 16}, std::pair{2, 1}}) {
     s.threads = threads;
     s.tileSize = tile;
-    const Image img = RenderWith(scene, RenderMode::kColor, s, &stats);
+    const Image img = RenderImage(scene, RenderMode::kColor, s, &stats);
     EXPECT_GT(stats.marginSamples, 0u);
     EXPECT_EQ(img.pixels, one.pixels) << threads << " threads, tiles of " << tile;
   }
@@ -322,16 +313,16 @@ TEST(Sampling, BoxOfHalfAPixelIsThePlainAverage) {
   scene.height = 30;
   RenderSettings s;
   s.samples = 9;
-  const Image plain = RenderWith(scene, RenderMode::kColor, s);
+  const Image plain = RenderImage(scene, RenderMode::kColor, s);
   s.filter = Spec(FilterKind::kBox, 0.5);
-  const Image box = RenderWith(scene, RenderMode::kColor, s);
+  const Image box = RenderImage(scene, RenderMode::kColor, s);
   ASSERT_EQ(plain.pixels.size(), box.pixels.size());
   for (size_t i = 0; i < plain.pixels.size(); ++i)
     ASSERT_NEAR(plain.pixels[i], box.pixels[i], 1e-6) << i;
   // The course's jittered sampler at a square count is the default's stratified one.
   s.filter = FilterSpec{};
   s.sampler = SamplerKind::kJittered;
-  EXPECT_EQ(RenderWith(scene, RenderMode::kColor, s).pixels, plain.pixels);
+  EXPECT_EQ(RenderImage(scene, RenderMode::kColor, s).pixels, plain.pixels);
 }
 
 TEST(Sampling, TooNarrowAFilterFallsBackAndSaysSo) {
@@ -341,7 +332,7 @@ TEST(Sampling, TooNarrowAFilterFallsBackAndSaysSo) {
   s.samples = 4;  // at 0.25 and 0.75: none within 0.1 of the centre
   s.filter = Spec(FilterKind::kBox, 0.1);
   RenderStats stats;
-  const Image img = RenderWith(scene, RenderMode::kNormal, s, &stats);
+  const Image img = RenderImage(scene, RenderMode::kNormal, s, &stats);
   EXPECT_EQ(stats.unweightedPixels, 64u);
   EXPECT_NEAR(img.At(4, 4)[2], 0.5, 1e-6);  // its own samples: 2 of 4 left of x = 4.3
 }

@@ -1,4 +1,5 @@
-// Helpers the image tests share: a fresh output folder, a test pattern, and reading an image back.
+// Helpers the image tests share: a fresh output folder, a test pattern, a scene rendered at its
+// own size, and reading an image back.
 #pragma once
 
 #include <cstdint>
@@ -7,7 +8,10 @@
 #include <string>
 #include <thread>
 
+#include "csg/tree.h"
 #include "render/image/image_io.h"
+#include "render/renderer.h"
+#include "render/scene.h"
 
 namespace csgrt {
 
@@ -40,6 +44,16 @@ inline Image Noise(int w, int h, int c) {
     v = static_cast<float>(x >> 8) / 16777216.0f;
   }
   return img;
+}
+
+// The scene rendered at its own size in the given view, with the other settings from s.
+inline Image RenderImage(const Scene& scene, RenderMode mode, RenderSettings s = {},
+                         RenderStats* stats = nullptr) {
+  const CsgTree tree(*scene.root);
+  s.width = scene.width;
+  s.height = scene.height;
+  s.mode = mode;
+  return Renderer(scene, tree, s).Render(stats);
 }
 
 // ReadImage on a thread of its own that exits before the process does: gcc 12's LeakSanitizer
