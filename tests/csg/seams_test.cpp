@@ -22,13 +22,8 @@
 namespace csgrt {
 namespace {
 
-using testing::DeMorganForUnion;
-using testing::DifferenceIsIntersectionWithComplement;
-using testing::IntersectionAssociates;
-using testing::IntersectionCommutes;
-using testing::SameSet;
-using testing::UnionAssociates;
-using testing::UnionCommutes;
+// SameSet and the span laws (span_checks.h).
+using namespace csgrt::testing;
 
 constexpr int kRays = 3000;
 

@@ -24,38 +24,41 @@ inline ::testing::AssertionResult Law(const char* name, const SpanList& x, const
   return ::testing::AssertionFailure() << name << ": " << same.message();
 }
 
+using SpanMerge = void (*)(const SpanList&, const SpanList&, SpanList&);
+
+// op(A, B) = op(B, A).
+inline ::testing::AssertionResult Commutes(const char* law, SpanMerge op, const SpanList& a,
+                                           const SpanList& b) {
+  SpanList x, y;
+  op(a, b, x);
+  op(b, a, y);
+  return Law(law, x, y);
+}
+
+// op(op(A, B), C) = op(A, op(B, C)).
+inline ::testing::AssertionResult Associates(const char* law, SpanMerge op, const SpanList& a,
+                                             const SpanList& b, const SpanList& c) {
+  SpanList t1, t2, x, y;
+  op(a, b, t1);
+  op(t1, c, x);
+  op(b, c, t2);
+  op(a, t2, y);
+  return Law(law, x, y);
+}
+
 inline ::testing::AssertionResult UnionCommutes(const SpanList& a, const SpanList& b) {
-  SpanList x, y;
-  Union(a, b, x);
-  Union(b, a, y);
-  return Law("A u B = B u A", x, y);
+  return Commutes("A u B = B u A", Union, a, b);
 }
-
 inline ::testing::AssertionResult IntersectionCommutes(const SpanList& a, const SpanList& b) {
-  SpanList x, y;
-  Intersection(a, b, x);
-  Intersection(b, a, y);
-  return Law("A n B = B n A", x, y);
+  return Commutes("A n B = B n A", Intersection, a, b);
 }
-
 inline ::testing::AssertionResult UnionAssociates(const SpanList& a, const SpanList& b,
                                                   const SpanList& c) {
-  SpanList t1, t2, x, y;
-  Union(a, b, t1);
-  Union(t1, c, x);
-  Union(b, c, t2);
-  Union(a, t2, y);
-  return Law("(A u B) u C = A u (B u C)", x, y);
+  return Associates("(A u B) u C = A u (B u C)", Union, a, b, c);
 }
-
 inline ::testing::AssertionResult IntersectionAssociates(const SpanList& a, const SpanList& b,
                                                          const SpanList& c) {
-  SpanList t1, t2, x, y;
-  Intersection(a, b, t1);
-  Intersection(t1, c, x);
-  Intersection(b, c, t2);
-  Intersection(a, t2, y);
-  return Law("(A n B) n C = A n (B n C)", x, y);
+  return Associates("(A n B) n C = A n (B n C)", Intersection, a, b, c);
 }
 
 // not(A u B) = not A n not B, on the whole line.

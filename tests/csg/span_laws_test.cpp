@@ -12,13 +12,8 @@
 namespace csgrt {
 namespace {
 
-using testing::DeMorganForUnion;
-using testing::DifferenceIsIntersectionWithComplement;
-using testing::IntersectionAssociates;
-using testing::IntersectionCommutes;
-using testing::SameSet;
-using testing::UnionAssociates;
-using testing::UnionCommutes;
+// SameSet and the span laws (span_checks.h).
+using namespace csgrt::testing;
 
 SpanList RandomList(std::mt19937_64& rng, uint32_t leaf) {
   std::uniform_int_distribution<int> count(0, 5), step(1, 4), start(-8, 2);
