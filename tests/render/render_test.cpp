@@ -500,15 +500,19 @@ const std::string kCsgrt = std::string(CSGRT_BINARY_DIR) + "/csgrt";
 
 fs::path CliDir(const std::string& name) { return FreshTestDir("render_cli", name); }
 
-pid_t Spawn(const std::vector<std::string>& args) {
+// Starts csgrt with args; its stdout and stderr go to out and err (created or emptied), its
+// stdin is this process's or, with stdinFromNull, /dev/null.
+pid_t Spawn(const std::vector<std::string>& args, const std::string& out = "/dev/null",
+            const std::string& err = "/dev/null", bool stdinFromNull = false) {
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(kCsgrt.c_str()));
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  if (stdinFromNull) posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = -1;
   posix_spawn(&pid, kCsgrt.c_str(), &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
@@ -523,13 +527,6 @@ int Wait(pid_t pid) {
 }
 
 int RunCsgrt(const std::vector<std::string>& args) { return Wait(Spawn(args)); }
-
-std::vector<std::string> Names(const fs::path& d) {
-  std::vector<std::string> n;
-  for (const auto& e : fs::directory_iterator(d)) n.push_back(e.path().filename().string());
-  std::sort(n.begin(), n.end());
-  return n;
-}
 
 void WriteText(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
 
@@ -564,8 +561,8 @@ TEST(RenderCommand, WritesImagesOfEachType) {
   EXPECT_NEAR(z.At(20, 15)[0], 4.0, 0.01);
   EXPECT_TRUE(std::isinf(z.At(0, 0)[0]));
   // Nothing else was left in the folder.
-  EXPECT_EQ(Names(d), (std::vector<std::string>{"a.exr", "a.jpg", "a.png", "a.tga", "b.png",
-                                                "s.json", "z.exr"}));
+  EXPECT_EQ(Listing(d), (std::vector<std::string>{"a.exr", "a.jpg", "a.png", "a.tga", "b.png",
+                                                  "s.json", "z.exr"}));
 }
 
 TEST(RenderCommand, BadOutputsAndScenesExit2AndKeepEarlierFiles) {
@@ -586,7 +583,7 @@ TEST(RenderCommand, BadOutputsAndScenesExit2AndKeepEarlierFiles) {
             2);
   std::ifstream f(d / "keep.png");
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), "earlier output");
-  EXPECT_EQ(Names(d), (std::vector<std::string>{"broken.json", "keep.png", "s.json"}));
+  EXPECT_EQ(Listing(d), (std::vector<std::string>{"broken.json", "keep.png", "s.json"}));
 }
 
 TEST(RenderCommand, SigintStopsTheRenderAndKeepsTheEarlierOutput) {
@@ -599,9 +596,10 @@ TEST(RenderCommand, SigintStopsTheRenderAndKeepsTheEarlierOutput) {
   ASSERT_GT(pid, 0);
   // The handler is installed once the temporary file exists; wait for it.
   const auto start = std::chrono::steady_clock::now();
-  while (Names(d).size() < 3 && std::chrono::steady_clock::now() - start < std::chrono::seconds(30))
+  while (Listing(d).size() < 3 &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(30))
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_EQ(Names(d).size(), 3u) << "no temporary file appeared";
+  ASSERT_EQ(Listing(d).size(), 3u) << "no temporary file appeared";
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto sent = std::chrono::steady_clock::now();
   kill(pid, SIGINT);
@@ -609,7 +607,7 @@ TEST(RenderCommand, SigintStopsTheRenderAndKeepsTheEarlierOutput) {
   EXPECT_LT(std::chrono::steady_clock::now() - sent, std::chrono::seconds(10));
   std::ifstream f(d / "out.png");
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), "earlier output");
-  EXPECT_EQ(Names(d), (std::vector<std::string>{"out.png", "s.json"}));
+  EXPECT_EQ(Listing(d), (std::vector<std::string>{"out.png", "s.json"}));
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -624,20 +622,8 @@ struct Captured {
 // Runs csgrt with stdout and stderr captured (in files of io, a folder of their own).
 Captured RunCapturing(const std::vector<std::string>& args, const fs::path& io) {
   const fs::path out = io / "stdout.txt", err = io / "stderr.txt";
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(kCsgrt.c_str()));
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  posix_spawn(&pid, kCsgrt.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
   Captured c;
-  c.status = Wait(pid);
+  c.status = Wait(Spawn(args, out.string(), err.string(), true));
   c.out = Slurp(out);
   c.err = Slurp(err);
   return c;
