@@ -22,11 +22,10 @@
 #include "render/readers/openscad_camera.h"
 #include "render/readers/openscad_scad.h"
 #include "render/readers/scene_load.h"
+#include "tests/render/run_csgrt.h"
 #include "tests/render/scratch_files.h"
 #include "tests/render/test_images.h"
 #include "tests/render/with_openscad.h"
-
-extern char** environ;
 
 namespace csgrt {
 namespace {
@@ -249,22 +248,12 @@ int Csgrt(const std::vector<std::string>& args, std::string* err = nullptr,
           pid_t* started = nullptr) {
   const std::string errPath =
       (fs::temp_directory_path() / ("anim_err_" + std::to_string(getpid()))).string();
-  std::vector<char*> argv = {const_cast<char*>(kCsgrt.c_str())};
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  posix_spawn(&pid, kCsgrt.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
+  const pid_t pid = testing::SpawnCsgrt(args, {.err = errPath});
   if (started) {
     *started = pid;
     return 0;
   }
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = testing::WaitForExit(pid);
   if (err) {
     std::ifstream in(errPath);
     std::stringstream s;
@@ -272,7 +261,7 @@ int Csgrt(const std::vector<std::string>& args, std::string* err = nullptr,
     *err = s.str();
   }
   fs::remove(errPath);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+  return status;
 }
 
 std::string Bytes(const fs::path& p) {

@@ -28,9 +28,8 @@
 #include "render/mit_grid/grid.h"
 #include "render/mit_grid/grid_view.h"
 #include "render/readers/mit6837.h"
+#include "render/run_csgrt.h"
 #include "render/test_images.h"
-
-extern char** environ;
 
 namespace csgrt::mitgrid {
 namespace {
@@ -342,20 +341,9 @@ struct CmdResult {
 
 CmdResult Csgrt(const std::vector<std::string>& args, const fs::path& dir) {
   const fs::path err = dir / "stderr.txt";
-  std::vector<char*> argv{const_cast<char*>(kCsgrt.c_str())};
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  posix_spawn(&pid, kCsgrt.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 1000, Slurp(err)};
+  const int status =
+      testing::WaitForExit(testing::SpawnCsgrt(args, {.in = "/dev/null", .err = err.string()}));
+  return {status, Slurp(err)};
 }
 
 TEST(MitGridCommand, GridIsAHintTheImageIsTheSame) {

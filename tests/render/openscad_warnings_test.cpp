@@ -20,9 +20,8 @@
 #include "csg/read_back.h"
 #include "render/readers/openscad_scad.h"
 #include "render/readers/scene_load.h"
+#include "render/run_csgrt.h"
 #include "render/scratch_files.h"
-
-extern char** environ;
 
 namespace csgrt {
 namespace {
@@ -70,25 +69,9 @@ class OpenScadWarnings : public testing::ScratchFiles {
     EXPECT_TRUE(fs::exists(binary)) << binary << " is missing: build the csgrt target first";
     const fs::path in = dir_ / "stdin.txt", out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
     std::ofstream(in, std::ios::binary) << input;
-    std::vector<std::string> all = {binary};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addchdir_np(&fa, dir_.c_str());
-    posix_spawn_file_actions_addopen(&fa, 0, in.c_str(), O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    pid_t pid = -1;
     Result r;
-    if (posix_spawn(&pid, binary.c_str(), &fa, nullptr, argv.data(), environ) == 0) {
-      int status = 0;
-      ::waitpid(pid, &status, 0);
-      r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
-    }
-    posix_spawn_file_actions_destroy(&fa);
+    r.status = testing::WaitForExit(testing::SpawnCsgrt(
+        args, {.in = in.string(), .out = out.string(), .err = err.string(), .workingDir = dir_}));
     r.out = Slurp(out);
     r.err = Slurp(err);
     // Never a temporary file named, and none left behind.

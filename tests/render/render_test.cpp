@@ -27,11 +27,10 @@
 #include "golden/test_scenes.h"
 #include "render/image/image_io.h"
 #include "render/renderer.h"
+#include "render/run_csgrt.h"
 #include "render/shading.h"
 #include "render/shadow_rays.h"
 #include "render/test_images.h"
-
-extern char** environ;
 
 namespace csgrt {
 namespace {
@@ -500,33 +499,7 @@ const std::string kCsgrt = std::string(CSGRT_BINARY_DIR) + "/csgrt";
 
 fs::path CliDir(const std::string& name) { return FreshTestDir("render_cli", name); }
 
-// Starts csgrt with args; its stdout and stderr go to out and err (created or emptied), its
-// stdin is this process's or, with stdinFromNull, /dev/null.
-pid_t Spawn(const std::vector<std::string>& args, const std::string& out = "/dev/null",
-            const std::string& err = "/dev/null", bool stdinFromNull = false) {
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(kCsgrt.c_str()));
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  if (stdinFromNull) posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  posix_spawn(&pid, kCsgrt.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return pid;
-}
-
-// The exit status, or 1000 + signal when the process was killed by one.
-int Wait(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
-}
-
-int RunCsgrt(const std::vector<std::string>& args) { return Wait(Spawn(args)); }
+int RunCsgrt(const std::vector<std::string>& args) { return WaitForExit(SpawnCsgrt(args)); }
 
 void WriteText(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
 
@@ -591,8 +564,8 @@ TEST(RenderCommand, SigintStopsTheRenderAndKeepsTheEarlierOutput) {
   // Far more work than the test waits for: 2000 x 2000 pixels, 64 samples each.
   WriteText(d / "s.json", kSmallScene);
   WriteText(d / "out.png", "earlier output");
-  const pid_t pid = Spawn({"render", (d / "s.json").string(), "-o", (d / "out.png").string(),
-                           "--imgsize=2000,2000", "--samples", "64"});
+  const pid_t pid = SpawnCsgrt({"render", (d / "s.json").string(), "-o", (d / "out.png").string(),
+                                "--imgsize=2000,2000", "--samples", "64"});
   ASSERT_GT(pid, 0);
   // The handler is installed once the temporary file exists; wait for it.
   const auto start = std::chrono::steady_clock::now();
@@ -603,7 +576,7 @@ TEST(RenderCommand, SigintStopsTheRenderAndKeepsTheEarlierOutput) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto sent = std::chrono::steady_clock::now();
   kill(pid, SIGINT);
-  EXPECT_EQ(Wait(pid), 130);
+  EXPECT_EQ(WaitForExit(pid), 130);
   EXPECT_LT(std::chrono::steady_clock::now() - sent, std::chrono::seconds(10));
   std::ifstream f(d / "out.png");
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), "earlier output");
@@ -623,7 +596,8 @@ struct Captured {
 Captured RunCapturing(const std::vector<std::string>& args, const fs::path& io) {
   const fs::path out = io / "stdout.txt", err = io / "stderr.txt";
   Captured c;
-  c.status = Wait(Spawn(args, out.string(), err.string(), true));
+  c.status =
+      WaitForExit(SpawnCsgrt(args, {.in = "/dev/null", .out = out.string(), .err = err.string()}));
   c.out = Slurp(out);
   c.err = Slurp(err);
   return c;
