@@ -7,10 +7,10 @@
 #include <random>
 
 #include "primitives/linear_extrude.h"
-#include "primitives/test_meshes.h"
 #include "primitives/profile/profile_rings.h"
 #include "primitives/rotate_extrude.h"
 #include "primitives/tessellate.h"
+#include "primitives/test_meshes.h"
 
 namespace csgrt {
 namespace {

@@ -7,10 +7,10 @@
 
 #include "primitives/cone.h"
 #include "primitives/linear_extrude.h"
-#include "primitives/test_meshes.h"
 #include "primitives/property_check.h"
 #include "primitives/rotate_extrude.h"
 #include "primitives/tessellate.h"
+#include "primitives/test_meshes.h"
 #include "primitives/test_util.h"
 #include "primitives/torus.h"
 
