@@ -11,14 +11,16 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "csg/read_back.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using csgrt::testing::Slurp;
 
 const std::string kCsgrt = std::string(CSGRT_BINARY_DIR) + "/csgrt";
 
@@ -29,19 +31,12 @@ fs::path FreshDir(const std::string& name) {
   return d;
 }
 
-std::string Bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Runs a shell command, stderr into *err; its exit status.
 int Shell(const std::string& cmd, std::string* err = nullptr) {
   const std::string errPath =
       (fs::temp_directory_path() / ("mpi_err_" + std::to_string(getpid()))).string();
   const int raw = std::system((cmd + " > /dev/null 2> " + errPath).c_str());
-  if (err) *err = Bytes(errPath);
+  if (err) *err = Slurp(errPath);
   fs::remove(errPath);
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : 1000;
 }
@@ -97,7 +92,7 @@ TEST_F(Mpi, StillsEqualTheSingleProcessRenderByteForByte) {
     for (int n : {2, 3}) {
       const fs::path out = d / ("np" + std::to_string(n) + "_" + c.name);
       ASSERT_EQ(Ranks(n, c.args + " -o " + Quote(out.string()), &err), 0) << c.name << "\n" << err;
-      EXPECT_TRUE(Bytes(out) == Bytes(d / ("one_" + c.name)))
+      EXPECT_TRUE(Slurp(out) == Slurp(d / ("one_" + c.name)))
           << c.name << " with " << n << " ranks";
     }
   }
@@ -134,7 +129,7 @@ void ExpectSameFrames(const fs::path& a, const fs::path& b, int frames) {
     const std::string name = "f_" + std::to_string(i) + ".png";
     ASSERT_TRUE(fs::exists(a / name)) << name;
     ASSERT_TRUE(fs::exists(b / name)) << name;
-    EXPECT_TRUE(Bytes(a / name) == Bytes(b / name)) << name;
+    EXPECT_TRUE(Slurp(a / name) == Slurp(b / name)) << name;
   }
 }
 
@@ -158,7 +153,7 @@ TEST_F(Mpi, AnimationsByFramesAndByTilesEqualOneProcess) {
       << err;
   EXPECT_FALSE(fs::exists(d / "tiles/f_2.png"));
   for (const char* f : {"f_3.png", "f_4.png"})
-    EXPECT_TRUE(Bytes(d / "tiles" / f) == Bytes(d / "one" / f)) << f;
+    EXPECT_TRUE(Slurp(d / "tiles" / f) == Slurp(d / "one" / f)) << f;
 }
 
 TEST_F(Mpi, ResumeCompletesAnInterruptedJob) {
@@ -196,7 +191,7 @@ TEST_F(Mpi, ResumeCompletesAnInterruptedJob) {
   for (const auto& e : fs::directory_iterator(d / "job")) {
     const std::string name = e.path().filename().string();
     if (name[0] == '.') continue;  // a temporary a killed rank left: --resume removes it
-    EXPECT_TRUE(Bytes(e.path()) == Bytes(d / "one" / name)) << name;
+    EXPECT_TRUE(Slurp(e.path()) == Slurp(d / "one" / name)) << name;
   }
   ASSERT_EQ(Ranks(2, scene + "--frames 6 --resume -o " + Quote((d / "job/f_#.png").string()), &err),
             0)
@@ -220,10 +215,10 @@ TEST_F(Mpi, OpenScadAnimationMatchesItsTimeSteps) {
       << err;
   for (int i = 0; i < 3; ++i) {
     const std::string name = "t_" + std::to_string(i) + ".png";
-    EXPECT_TRUE(Bytes(d / "job" / name) == Bytes(d / "one" / name)) << name;
+    EXPECT_TRUE(Slurp(d / "job" / name) == Slurp(d / "one" / name)) << name;
   }
   // The frames differ: $t reached every rank.
-  EXPECT_FALSE(Bytes(d / "job/t_0.png") == Bytes(d / "job/t_1.png"));
+  EXPECT_FALSE(Slurp(d / "job/t_0.png") == Slurp(d / "job/t_1.png"));
 }
 
 TEST_F(Mpi, RefusalsAreClearAndWriteNothing) {

@@ -12,7 +12,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -22,6 +21,7 @@
 #include "render/readers/openscad_camera.h"
 #include "render/readers/openscad_scad.h"
 #include "render/readers/scene_load.h"
+#include "tests/csg/read_back.h"
 #include "tests/render/run_csgrt.h"
 #include "tests/render/scratch_files.h"
 #include "tests/render/test_images.h"
@@ -254,21 +254,9 @@ int Csgrt(const std::vector<std::string>& args, std::string* err = nullptr,
     return 0;
   }
   const int status = testing::WaitForExit(pid);
-  if (err) {
-    std::ifstream in(errPath);
-    std::stringstream s;
-    s << in.rdbuf();
-    *err = s.str();
-  }
+  if (err) *err = testing::Slurp(errPath);
   fs::remove(errPath);
   return status;
-}
-
-std::string Bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 std::vector<std::string> Hidden(const fs::path& d) {
@@ -313,7 +301,7 @@ TEST(AnimationCommand, FramesEqualStillsOfTheSameTime) {
                    "--frames", "4", "--frame-range", "2:2", "--threads", "1"}),
             0);
   EXPECT_FALSE(fs::exists(one / "f_01.png"));
-  EXPECT_EQ(Bytes(one / "f_02.png"), Bytes(d / "f_02.png"));
+  EXPECT_EQ(testing::Slurp(one / "f_02.png"), testing::Slurp(d / "f_02.png"));
 }
 
 TEST(AnimationCommand, ResumeFinishesAKilledRun) {
@@ -352,7 +340,7 @@ TEST(AnimationCommand, ResumeFinishesAKilledRun) {
   EXPECT_NE(err.find("removed"), std::string::npos) << err;
   for (int i = 0; i < 12; ++i) {
     const std::string name = FramePath("f_###.png", i);
-    EXPECT_EQ(Bytes(d / name), Bytes(ref / name)) << name;
+    EXPECT_EQ(testing::Slurp(d / name), testing::Slurp(ref / name)) << name;
   }
   EXPECT_TRUE(Hidden(d).empty());
   // Nothing left to do: a second --resume renders nothing.

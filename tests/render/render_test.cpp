@@ -554,8 +554,7 @@ TEST(RenderCommand, BadOutputsAndScenesExit2AndKeepEarlierFiles) {
   EXPECT_EQ(RunCsgrt({"render", scene, "-o", (d / "keep.png").string(), "--depth-range", "5,1",
                       "--mode", "distance"}),
             2);
-  std::ifstream f(d / "keep.png");
-  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), "earlier output");
+  EXPECT_EQ(Slurp(d / "keep.png"), "earlier output");
   EXPECT_EQ(Listing(d), (std::vector<std::string>{"broken.json", "keep.png", "s.json"}));
 }
 
@@ -578,8 +577,7 @@ TEST(RenderCommand, SigintStopsTheRenderAndKeepsTheEarlierOutput) {
   kill(pid, SIGINT);
   EXPECT_EQ(WaitForExit(pid), 130);
   EXPECT_LT(std::chrono::steady_clock::now() - sent, std::chrono::seconds(10));
-  std::ifstream f(d / "out.png");
-  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), "earlier output");
+  EXPECT_EQ(Slurp(d / "out.png"), "earlier output");
   EXPECT_EQ(Listing(d), (std::vector<std::string>{"out.png", "s.json"}));
 }
 
