@@ -7,9 +7,13 @@
 #include <random>
 
 #include "csg/base/span.h"
+#include "csg/span_checks.h"
 
 namespace csgrt {
 namespace {
+
+// SameSet and the span laws (span_checks.h).
+using namespace csgrt::testing;
 
 SpanList RandomList(std::mt19937_64& rng, uint32_t leaf) {
   std::uniform_int_distribution<int> count(0, 5), step(1, 4), start(-8, 2);
@@ -24,13 +28,6 @@ SpanList RandomList(std::mt19937_64& rng, uint32_t leaf) {
   return l;
 }
 
-::testing::AssertionResult SameSet(const SpanList& a, const SpanList& b) {
-  bool same = a.size() == b.size();
-  for (size_t k = 0; same && k < 2 * a.size(); ++k) same = a.BoundaryAt(k).t == b.BoundaryAt(k).t;
-  if (same) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << a.ToString() << " vs " << b.ToString();
-}
-
 TEST(SpanLaws, OnRandomLists) {
   const uint64_t seed = 0x1a3;
   std::mt19937_64 rng(seed);
@@ -40,44 +37,23 @@ TEST(SpanLaws, OnRandomLists) {
     const SpanList a = RandomList(rng, 1), b = RandomList(rng, 2), c = RandomList(rng, 3);
     const std::string where = "seed " + std::to_string(seed) + " iteration " + std::to_string(it);
     // Associativity of union and intersection.
-    Union(a, b, t1);
-    Union(t1, c, x);
-    Union(b, c, t2);
-    Union(a, t2, y);
-    ASSERT_TRUE(SameSet(x, y)) << "(A u B) u C; " << where;
-    Intersection(a, b, t1);
-    Intersection(t1, c, x);
-    Intersection(b, c, t2);
-    Intersection(a, t2, y);
-    ASSERT_TRUE(SameSet(x, y)) << "(A n B) n C; " << where;
+    ASSERT_TRUE(UnionAssociates(a, b, c)) << where;
+    ASSERT_TRUE(IntersectionAssociates(a, b, c)) << where;
     // Commutativity.
-    Union(a, b, x);
-    Union(b, a, y);
-    ASSERT_TRUE(SameSet(x, y)) << "A u B; " << where;
-    Intersection(a, b, x);
-    Intersection(b, a, y);
-    ASSERT_TRUE(SameSet(x, y)) << "A n B; " << where;
+    ASSERT_TRUE(UnionCommutes(a, b)) << where;
+    ASSERT_TRUE(IntersectionCommutes(a, b)) << where;
     // Idempotence.
     Union(a, a, x);
     ASSERT_TRUE(SameSet(x, a)) << "A u A; " << where;
     Intersection(a, a, x);
     ASSERT_TRUE(SameSet(x, a)) << "A n A; " << where;
     // A - B = A n not B, in a finite window and on the whole line.
-    for (TRange range : {whole, TRange{-3, 5}}) {
-      SpanList ac = a;
-      ac.Clip(range);
-      Difference(ac, b, x);
-      Complement(b, range, cb);
-      Intersection(ac, cb, y);
-      ASSERT_TRUE(SameSet(x, y)) << "A - B; " << where;
-    }
+    for (TRange range : {whole, TRange{-3, 5}})
+      ASSERT_TRUE(DifferenceIsIntersectionWithComplement(a, b, range)) << where;
     // De Morgan, both forms, and the complement's involution.
+    ASSERT_TRUE(DeMorganForUnion(a, b)) << where;
     Complement(a, whole, ca);
     Complement(b, whole, cb);
-    Union(a, b, t1);
-    Complement(t1, whole, x);
-    Intersection(ca, cb, y);
-    ASSERT_TRUE(SameSet(x, y)) << "not(A u B); " << where;
     Intersection(a, b, t1);
     Complement(t1, whole, x);
     Union(ca, cb, y);

@@ -12,7 +12,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -22,11 +21,11 @@
 #include "render/readers/openscad_camera.h"
 #include "render/readers/openscad_scad.h"
 #include "render/readers/scene_load.h"
+#include "tests/csg/read_back.h"
+#include "tests/render/run_csgrt.h"
 #include "tests/render/scratch_files.h"
 #include "tests/render/test_images.h"
 #include "tests/render/with_openscad.h"
-
-extern char** environ;
 
 namespace csgrt {
 namespace {
@@ -249,37 +248,15 @@ int Csgrt(const std::vector<std::string>& args, std::string* err = nullptr,
           pid_t* started = nullptr) {
   const std::string errPath =
       (fs::temp_directory_path() / ("anim_err_" + std::to_string(getpid()))).string();
-  std::vector<char*> argv = {const_cast<char*>(kCsgrt.c_str())};
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  posix_spawn(&pid, kCsgrt.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
+  const pid_t pid = testing::SpawnCsgrt(args, {.err = errPath});
   if (started) {
     *started = pid;
     return 0;
   }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (err) {
-    std::ifstream in(errPath);
-    std::stringstream s;
-    s << in.rdbuf();
-    *err = s.str();
-  }
+  const int status = testing::WaitForExit(pid);
+  if (err) *err = testing::Slurp(errPath);
   fs::remove(errPath);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
-}
-
-std::string Bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return status;
 }
 
 std::vector<std::string> Hidden(const fs::path& d) {
@@ -324,7 +301,7 @@ TEST(AnimationCommand, FramesEqualStillsOfTheSameTime) {
                    "--frames", "4", "--frame-range", "2:2", "--threads", "1"}),
             0);
   EXPECT_FALSE(fs::exists(one / "f_01.png"));
-  EXPECT_EQ(Bytes(one / "f_02.png"), Bytes(d / "f_02.png"));
+  EXPECT_EQ(testing::Slurp(one / "f_02.png"), testing::Slurp(d / "f_02.png"));
 }
 
 TEST(AnimationCommand, ResumeFinishesAKilledRun) {
@@ -363,7 +340,7 @@ TEST(AnimationCommand, ResumeFinishesAKilledRun) {
   EXPECT_NE(err.find("removed"), std::string::npos) << err;
   for (int i = 0; i < 12; ++i) {
     const std::string name = FramePath("f_###.png", i);
-    EXPECT_EQ(Bytes(d / name), Bytes(ref / name)) << name;
+    EXPECT_EQ(testing::Slurp(d / name), testing::Slurp(ref / name)) << name;
   }
   EXPECT_TRUE(Hidden(d).empty());
   // Nothing left to do: a second --resume renders nothing.

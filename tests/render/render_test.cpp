@@ -23,27 +23,20 @@
 #include <thread>
 #include <vector>
 
+#include "csg/read_back.h"
 #include "golden/test_scenes.h"
 #include "render/image/image_io.h"
 #include "render/renderer.h"
+#include "render/run_csgrt.h"
 #include "render/shading.h"
+#include "render/shadow_rays.h"
 #include "render/test_images.h"
-
-extern char** environ;
 
 namespace csgrt {
 namespace {
 
 using namespace testscenes;
-
-Image RenderImage(const Scene& scene, RenderMode mode, RenderSettings s = {},
-                  RenderStats* stats = nullptr) {
-  const CsgTree tree(*scene.root);
-  s.width = scene.width;
-  s.height = scene.height;
-  s.mode = mode;
-  return Renderer(scene, tree, s).Render(stats);
-}
+using namespace csgrt::testing;
 
 // The analytic first root of |o + t d - c| = r for unit d (t >= tmin), or inf.
 double SphereT(const Ray& r, const Vec3& c, double radius, double tmin) {
@@ -207,56 +200,8 @@ TEST(Render, TwoLightsGiveTheSumOfEachImage) {
   EXPECT_LT(maxErr, 4 * 0x1.0p-24 * maxVal);  // float rounding of the stored sums only
 }
 
-// Shadow rays from every visible hit point of a scene, toward each light and toward a few
-// more directions; a self-hit is a blocker on the ray's own leaf within a hair of the start.
-// (That hair, 1e-9 of the scene's size, only classifies outcomes for the test; the shadow rule
-// uses no tolerance. Real re-hits of a leaf, across a hole, are far longer.)
-struct SelfHitCount {
-  uint64_t rays = 0, selfHits = 0, blocked = 0;
-};
-template <class ShadowFn>
-SelfHitCount CountSelfHits(const Scene& scene, int w, int h, ShadowFn shadow) {
-  const CsgTree tree(*scene.root);
-  const ViewCamera cam(scene.camera, w, h);
-  TraceScratch s;
-  const double hair = 1e-9 * tree.Bounds().Scale();
-  std::vector<Vec3> dirs = {Vec3(1, 2, 3), Vec3(-2, 1, 0.5), Vec3(0.3, -1, 2), Vec3(0, 0, 1)};
-  for (const Light& l : scene.lights)
-    if (l.kind == Light::Kind::kDirectional) dirs.push_back(-l.direction);
-  SelfHitCount c;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const Ray r = cam.Generate(x + 0.5, y + 0.5);
-      Boundary hit;
-      if (!FindVisibleHit(tree, r, cam.TMin(), s, &hit)) continue;
-      const Vec3 p = r.At(hit.t);
-      Vec3 n = tree.WorldNormal(r, hit);
-      if (n.dot(r.d) > 0) n = -n;
-      std::vector<std::pair<Vec3, double>> rays;
-      for (const Light& l : scene.lights)
-        if (l.kind == Light::Kind::kPoint) rays.push_back({l.position - p, 1.0});
-      for (const Vec3& d : dirs)
-        if (d.squaredNorm() > 0) rays.push_back({d, kInf});
-      for (const auto& [d, tl] : rays) {
-        if (!(n.dot(d) > 0)) continue;  // the renderer casts no shadow ray there
-        ++c.rays;
-        const ShadowResult res = shadow(tree, p, hit, d, tl, s);
-        c.blocked += res.blocked;
-        if (res.blocked && res.blocker.leaf == hit.leaf &&
-            std::abs(res.blocker.t) * d.norm() < hair)
-          ++c.selfHits;
-      }
-    }
-  return c;
-}
-
-ShadowResult RendererShadow(const CsgTree& tree, const Vec3& p, const Boundary& own, const Vec3& d,
-                            double tl, TraceScratch& s) {
-  return TraceShadow(tree, SurfaceLeaves(tree), p, own, d, tl, s);
-}
-
 // The naive test the rule replaces: spans over [0, t_light], any boundary in (0, t_light)
-// blocks. It must show self-hits, or the count above proves nothing.
+// blocks. It must show self-hits, or the count below proves nothing.
 ShadowResult NaiveShadow(const CsgTree& tree, const Vec3& p, const Boundary&, const Vec3& d,
                          double tl, TraceScratch& s) {
   ShadowResult res;
@@ -272,7 +217,12 @@ ShadowResult NaiveShadow(const CsgTree& tree, const Vec3& p, const Boundary&, co
   return res;
 }
 
+// Shadow rays from every visible hit point of a scene, toward each light and toward a few more
+// directions; a self-hit is a blocker on the ray's own leaf within a hair of the start (real
+// re-hits of a leaf, across a hole, are far longer).
 TEST(Shadows, NoSelfHits) {
+  const std::vector<Vec3> kDirections = {Vec3(1, 2, 3), Vec3(-2, 1, 0.5), Vec3(0.3, -1, 2),
+                                         Vec3(0, 0, 1)};
   std::vector<std::pair<const char*, Scene>> scenes;
   scenes.emplace_back("classic", Classic());
   scenes.emplace_back("cube-minus-spheres", CubeMinusSpheres(60));
@@ -284,15 +234,17 @@ TEST(Shadows, NoSelfHits) {
   scenes.emplace_back("classic-far", std::move(far));
   uint64_t naiveSelfHits = 0;
   for (const auto& [name, scene] : scenes) {
-    const SelfHitCount c = CountSelfHits(scene, 120, 90, RendererShadow);
-    EXPECT_EQ(c.selfHits, 0u) << name;
+    const ShadowRayCount c =
+        CountShadowRays(scene, 120, 90, kDirections, SelfShadowBy::kOwnLeaf, RendererShadow);
+    EXPECT_EQ(c.selfShadowed, 0u) << name;
     EXPECT_GT(c.rays, 5000u) << name;
-    const SelfHitCount naive = CountSelfHits(scene, 120, 90, NaiveShadow);
-    naiveSelfHits += naive.selfHits;
+    const ShadowRayCount naive =
+        CountShadowRays(scene, 120, 90, kDirections, SelfShadowBy::kOwnLeaf, NaiveShadow);
+    naiveSelfHits += naive.selfShadowed;
     std::printf("%-20s %llu shadow rays: %llu self-hits (naive test: %llu), %llu blocked\n", name,
                 static_cast<unsigned long long>(c.rays),
-                static_cast<unsigned long long>(c.selfHits),
-                static_cast<unsigned long long>(naive.selfHits),
+                static_cast<unsigned long long>(c.selfShadowed),
+                static_cast<unsigned long long>(naive.selfShadowed),
                 static_cast<unsigned long long>(c.blocked));
   }
   EXPECT_GT(naiveSelfHits, 100u);  // the count can fail
@@ -547,36 +499,7 @@ const std::string kCsgrt = std::string(CSGRT_BINARY_DIR) + "/csgrt";
 
 fs::path CliDir(const std::string& name) { return FreshTestDir("render_cli", name); }
 
-pid_t Spawn(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(kCsgrt.c_str()));
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  posix_spawn(&pid, kCsgrt.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return pid;
-}
-
-// The exit status, or 1000 + signal when the process was killed by one.
-int Wait(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
-}
-
-int RunCsgrt(const std::vector<std::string>& args) { return Wait(Spawn(args)); }
-
-std::vector<std::string> Names(const fs::path& d) {
-  std::vector<std::string> n;
-  for (const auto& e : fs::directory_iterator(d)) n.push_back(e.path().filename().string());
-  std::sort(n.begin(), n.end());
-  return n;
-}
+int RunCsgrt(const std::vector<std::string>& args) { return WaitForExit(SpawnCsgrt(args)); }
 
 void WriteText(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
 
@@ -611,8 +534,8 @@ TEST(RenderCommand, WritesImagesOfEachType) {
   EXPECT_NEAR(z.At(20, 15)[0], 4.0, 0.01);
   EXPECT_TRUE(std::isinf(z.At(0, 0)[0]));
   // Nothing else was left in the folder.
-  EXPECT_EQ(Names(d), (std::vector<std::string>{"a.exr", "a.jpg", "a.png", "a.tga", "b.png",
-                                                "s.json", "z.exr"}));
+  EXPECT_EQ(Listing(d), (std::vector<std::string>{"a.exr", "a.jpg", "a.png", "a.tga", "b.png",
+                                                  "s.json", "z.exr"}));
 }
 
 TEST(RenderCommand, BadOutputsAndScenesExit2AndKeepEarlierFiles) {
@@ -631,9 +554,8 @@ TEST(RenderCommand, BadOutputsAndScenesExit2AndKeepEarlierFiles) {
   EXPECT_EQ(RunCsgrt({"render", scene, "-o", (d / "keep.png").string(), "--depth-range", "5,1",
                       "--mode", "distance"}),
             2);
-  std::ifstream f(d / "keep.png");
-  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), "earlier output");
-  EXPECT_EQ(Names(d), (std::vector<std::string>{"broken.json", "keep.png", "s.json"}));
+  EXPECT_EQ(Slurp(d / "keep.png"), "earlier output");
+  EXPECT_EQ(Listing(d), (std::vector<std::string>{"broken.json", "keep.png", "s.json"}));
 }
 
 TEST(RenderCommand, SigintStopsTheRenderAndKeepsTheEarlierOutput) {
@@ -641,22 +563,22 @@ TEST(RenderCommand, SigintStopsTheRenderAndKeepsTheEarlierOutput) {
   // Far more work than the test waits for: 2000 x 2000 pixels, 64 samples each.
   WriteText(d / "s.json", kSmallScene);
   WriteText(d / "out.png", "earlier output");
-  const pid_t pid = Spawn({"render", (d / "s.json").string(), "-o", (d / "out.png").string(),
-                           "--imgsize=2000,2000", "--samples", "64"});
+  const pid_t pid = SpawnCsgrt({"render", (d / "s.json").string(), "-o", (d / "out.png").string(),
+                                "--imgsize=2000,2000", "--samples", "64"});
   ASSERT_GT(pid, 0);
   // The handler is installed once the temporary file exists; wait for it.
   const auto start = std::chrono::steady_clock::now();
-  while (Names(d).size() < 3 && std::chrono::steady_clock::now() - start < std::chrono::seconds(30))
+  while (Listing(d).size() < 3 &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(30))
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_EQ(Names(d).size(), 3u) << "no temporary file appeared";
+  ASSERT_EQ(Listing(d).size(), 3u) << "no temporary file appeared";
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto sent = std::chrono::steady_clock::now();
   kill(pid, SIGINT);
-  EXPECT_EQ(Wait(pid), 130);
+  EXPECT_EQ(WaitForExit(pid), 130);
   EXPECT_LT(std::chrono::steady_clock::now() - sent, std::chrono::seconds(10));
-  std::ifstream f(d / "out.png");
-  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), "earlier output");
-  EXPECT_EQ(Names(d), (std::vector<std::string>{"out.png", "s.json"}));
+  EXPECT_EQ(Slurp(d / "out.png"), "earlier output");
+  EXPECT_EQ(Listing(d), (std::vector<std::string>{"out.png", "s.json"}));
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -668,28 +590,12 @@ struct Captured {
   std::string out, err;
 };
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
-
 // Runs csgrt with stdout and stderr captured (in files of io, a folder of their own).
 Captured RunCapturing(const std::vector<std::string>& args, const fs::path& io) {
   const fs::path out = io / "stdout.txt", err = io / "stderr.txt";
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(kCsgrt.c_str()));
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  posix_spawn(&pid, kCsgrt.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
   Captured c;
-  c.status = Wait(pid);
+  c.status =
+      WaitForExit(SpawnCsgrt(args, {.in = "/dev/null", .out = out.string(), .err = err.string()}));
   c.out = Slurp(out);
   c.err = Slurp(err);
   return c;
