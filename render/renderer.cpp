@@ -114,11 +114,8 @@ class SampleTracer {
   void operator()(const Ray* rays, size_t count, Vec3* out, TraceScratch& s) const {
     for (size_t first = 0; first < count; first += kPacketLanes) {
       const size_t n = std::min(kPacketLanes, count - first);
-      simd::RayPacket packet;
-      for (size_t i = 0; i < n; ++i) packet.Add(rays[first + i], TRange{tmin_, kInf});
       Boundary hits[kPacketLanes];
-      const uint32_t all = n == 32 ? ~0u : (1u << n) - 1;
-      const uint32_t found = FindVisibleHits(tree_, packets_, packet, all, s, hits);
+      const uint32_t found = VisibleHits(rays + first, n, hits, s);
       if (mode_ == RenderMode::kColor) {
         for (size_t i = 0; i < n; ++i)
           if (!(found >> i & 1)) out[first + i] = Miss();
@@ -134,16 +131,20 @@ class SampleTracer {
   void Distances(const Ray* rays, size_t count, double* out, TraceScratch& s) const {
     for (size_t first = 0; first < count; first += kPacketLanes) {
       const size_t n = std::min(kPacketLanes, count - first);
-      simd::RayPacket packet;
-      for (size_t i = 0; i < n; ++i) packet.Add(rays[first + i], TRange{tmin_, kInf});
       Boundary hits[kPacketLanes];
-      const uint32_t all = n == 32 ? ~0u : (1u << n) - 1;
-      const uint32_t found = FindVisibleHits(tree_, packets_, packet, all, s, hits);
+      const uint32_t found = VisibleHits(rays + first, n, hits, s);
       for (size_t i = 0; i < n; ++i) out[first + i] = found >> i & 1 ? hits[i].t : kInf;
     }
   }
 
  private:
+  // FindVisibleHit for n <= kPacketLanes rays as one packet.
+  uint32_t VisibleHits(const Ray* rays, size_t n, Boundary* hits, TraceScratch& s) const {
+    simd::RayPacket packet;
+    for (size_t i = 0; i < n; ++i) packet.Add(rays[i], TRange{tmin_, kInf});
+    return FindVisibleHits(tree_, packets_, packet, (1u << n) - 1, s, hits);
+  }
+
   Vec3 Miss() const { return mode_ == RenderMode::kColor ? scene_.background : Vec3::Zero(); }
 
   Vec3 AtHit(const Ray& r, const Boundary& hit, TraceScratch& s) const {

@@ -29,17 +29,13 @@ class Bvh {
   template <class Visit>
   void Traverse(const Ray& r, TRange* range, Visit&& visit, double pad = 0) const;
 
-  // Query for several rays at once (a packet of up to 32): visits each item whose box at least
-  // one ray of `active` touches, as visit(index, mask of those rays), each item once, in no
-  // particular order. hits(box, mask, &t) gives the rays of mask that meet box (and t, the entry
-  // of the lowest of them): per ray, Bounds3::IntersectP on its range, so that each ray's items
-  // are those Query reports for it.
-  template <class Hits, class Visit>
-  void QueryLanes(uint32_t active, Hits&& hits, Visit&& visit) const;
-  // The same walk for a nearest-hit search (Traverse's use): the children of each node are
-  // visited nearer box first (by the entry of the lowest ray of the mask that meets each), and
-  // each box is tested when it is reached, so a visitor that narrows the ranges hits reads stops
-  // a ray's descent beyond its best hit.
+  // Query and Traverse for several rays at once (a packet of up to 32): visits each item whose
+  // box at least one ray of `active` touches, as visit(index, mask of those rays), each item
+  // once. hits(box, mask, &t) gives the rays of mask that meet box (per ray, Bounds3::IntersectP
+  // on its range, so that each ray's items are those Query reports for it) and t, the entry of
+  // the lowest of them: the children of each node are visited nearer box first by it. Each box
+  // is tested when it is reached, so a visitor that narrows the ranges hits reads (a nearest-hit
+  // search) stops a ray's descent beyond its best hit.
   template <class Hits, class Visit>
   void TraverseLanes(uint32_t active, Hits&& hits, Visit&& visit) const;
 
@@ -111,34 +107,6 @@ void Bvh::Traverse(const Ray& r, TRange* range, Visit&& visit, double pad) const
     } else if (hr) {
       stack[sp++] = {right, ra};
     }
-  }
-}
-
-template <class Hits, class Visit>
-void Bvh::QueryLanes(uint32_t active, Hits&& hits, Visit&& visit) const {
-  if (!active) return;
-  for (uint32_t u : unbounded_) visit(u, active);
-  if (nodes_.empty()) return;
-  struct Entry {
-    uint32_t node, mask;
-  };
-  Entry stack[128];
-  int sp = 0;
-  double t;
-  const uint32_t root = hits(nodes_[0].bounds, active, &t);
-  if (root) stack[sp++] = {0, root};
-  while (sp > 0) {
-    const Entry e = stack[--sp];
-    const Node& n = nodes_[e.node];
-    if (n.count > 0) {
-      for (uint32_t i = 0; i < n.count; ++i) visit(order_[n.first + i], e.mask);
-      continue;
-    }
-    const uint32_t left = e.node + 1, right = n.first;
-    const uint32_t ml = hits(nodes_[left].bounds, e.mask, &t);
-    const uint32_t mr = hits(nodes_[right].bounds, e.mask, &t);
-    if (mr) stack[sp++] = {right, mr};
-    if (ml) stack[sp++] = {left, ml};
   }
 }
 

@@ -70,6 +70,15 @@ PacketTracer::PacketTracer(const CsgTree& tree) : tree_(tree) {
   }
 }
 
+PacketTracer::Windows PacketTracer::Extents(const LaneSpans& l, uint32_t lanes) {
+  Windows w;
+  ForEachLane(lanes, [&](size_t i) {
+    w.lo[i] = l[i].front().in.t;
+    w.hi[i] = l[i].back().out.t;
+  });
+  return w;
+}
+
 uint32_t PacketTracer::BoundsMask(const Bounds3& b, const Lanes& L, const Windows& w,
                                   uint32_t active) const {
   return simd::BoxHits(b, L.soa, w.lo, w.hi, active);
@@ -167,12 +176,7 @@ void PacketTracer::Eval(int32_t node, const Lanes& L, const Windows& w, uint32_t
       for (size_t c = 1; c < n.children.size(); ++c) {
         lanes = NonEmpty(out, lanes);
         if (!lanes) break;
-        Windows narrowed;
-        ForEachLane(lanes, [&](size_t i) {
-          narrowed.lo[i] = out[i].front().in.t;
-          narrowed.hi[i] = out[i].back().out.t;
-        });
-        Eval(n.children[c], L, narrowed, lanes, child, s, ps, depth + 1);
+        Eval(n.children[c], L, Extents(out, lanes), lanes, child, s, ps, depth + 1);
         ForEachLane(lanes, [&](size_t i) {
           Intersection(out[i], child[i], ps.tmp_);
           ++s.counters.merges;
@@ -193,7 +197,7 @@ void PacketTracer::Eval(int32_t node, const Lanes& L, const Windows& w, uint32_t
 void PacketTracer::Candidates(const CsgTree::OpNode& n, const Lanes& L, const Windows& w,
                               uint32_t active,
                               std::vector<std::pair<uint32_t, uint32_t>>& cand) const {
-  n.bvh->QueryLanes(
+  n.bvh->TraverseLanes(
       active,
       [&](const Bounds3& box, uint32_t mask, double*) {
         return simd::BoxHits(box, L.soa, w.lo, w.hi, mask);
@@ -213,12 +217,7 @@ void PacketTracer::Subtract(int32_t node, const Lanes& L, uint32_t active, LaneS
   cand.clear();
   uint32_t united = 0;  // lanes with more candidates than are subtracted one by one
   if (n.bvh) {
-    Windows extent;
-    ForEachLane(lanes, [&](size_t i) {
-      extent.lo[i] = out[i].front().in.t;
-      extent.hi[i] = out[i].back().out.t;
-    });
-    Candidates(n, L, extent, lanes, cand);
+    Candidates(n, L, Extents(out, lanes), lanes, cand);
     for (auto& c : cand) ++c.first;  // the BVH indexes the subtrahends from 0
     uint32_t counts[kPacketLanes] = {};
     for (const auto& c : cand) ForEachLane(c.second, [&](size_t i) { ++counts[i]; });
@@ -248,12 +247,7 @@ void PacketTracer::SubtractEach(const std::vector<std::pair<uint32_t, uint32_t>>
     lanes = NonEmpty(out, lanes);
     const uint32_t these = lanes & mask;
     if (!these) continue;
-    Windows narrowed;
-    ForEachLane(these, [&](size_t i) {
-      narrowed.lo[i] = out[i].front().in.t;
-      narrowed.hi[i] = out[i].back().out.t;
-    });
-    Eval(n.children[c], L, narrowed, these, child, s, ps, depth + 1);
+    Eval(n.children[c], L, Extents(out, these), these, child, s, ps, depth + 1);
     ForEachLane(these, [&](size_t i) {
       if (child[i].empty()) return;
       Difference(out[i], child[i], ps.tmp_);

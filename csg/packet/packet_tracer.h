@@ -75,6 +75,8 @@ class PacketTracer {
   };
   enum class LeafKind : uint8_t { kScalar, kSphere, kBox, kCone };
 
+  // What is left of each lane's spans, [first in, last out]: the window of the next operand.
+  static Windows Extents(const LaneSpans& l, uint32_t lanes);
   uint32_t BoundsMask(const Bounds3& b, const Lanes& L, const Windows& w, uint32_t active) const;
   void EvalLeaf(uint32_t leaf, const Lanes& L, const Windows& w, uint32_t active, LaneSpans& out,
                 EvalScratch& s, PacketScratch& ps) const;
