@@ -348,7 +348,11 @@ void Shader::ShadePacket(const PacketTracer& packets, const Ray* rays, const Bou
   Vec3 p[kPacketLanes], n[kPacketLanes];
   uint32_t lit = 0;
   for (size_t i = 0; i < count; ++i) {
-    if (!(found >> i & 1)) continue;
+    if (!(found >> i & 1)) {
+      p[i] = rays[i].o;  // a defined value for the lane's unused shadow rays
+      n[i] = Vec3::UnitZ();
+      continue;
+    }
     p[i] = rays[i].At(hits[i].t);
     n[i] = tree_.WorldNormal(rays[i], hits[i]);
     if (n[i].dot(rays[i].d) > 0 && !scene_.shadeBack) {
