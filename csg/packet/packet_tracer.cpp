@@ -79,9 +79,22 @@ PacketTracer::Windows PacketTracer::Extents(const LaneSpans& l, uint32_t lanes) 
   return w;
 }
 
-uint32_t PacketTracer::BoundsMask(const Bounds3& b, const Lanes& L, const Windows& w,
-                                  uint32_t active) const {
-  return simd::BoxHits(b, L.soa, w.lo, w.hi, active);
+uint32_t PacketTracer::Visit(const Bounds3& b, const Lanes& L, const Windows& w, uint32_t active,
+                             EvalScratch& s) const {
+  const uint32_t live = simd::BoxHits(b, L.soa, w.lo, w.hi, active);
+  s.counters.nodesVisited += Count(active);
+  s.counters.boundsCulled += Count(active & ~live);
+  return live;
+}
+
+uint32_t PacketTracer::FirstIns(const LaneSpans& l, uint32_t lanes, Boundary* b) {
+  uint32_t found = 0;
+  ForEachLane(lanes, [&](size_t i) {
+    if (l[i].empty()) return;
+    b[i] = l[i].front().in;
+    found |= 1u << i;
+  });
+  return found;
 }
 
 void PacketTracer::EvalLeaf(uint32_t leaf, const Lanes& L, const Windows& w, uint32_t active,
@@ -125,10 +138,8 @@ void PacketTracer::EvalLeaf(uint32_t leaf, const Lanes& L, const Windows& w, uin
 void PacketTracer::Eval(int32_t node, const Lanes& L, const Windows& w, uint32_t active,
                         LaneSpans& out, EvalScratch& s, PacketScratch& ps, size_t depth) const {
   const CsgTree::OpNode& n = tree_.nodes_[node];
-  s.counters.nodesVisited += Count(active);
   ForEachLane(active, [&](size_t i) { out[i].clear(); });
-  const uint32_t live = BoundsMask(n.bounds, L, w, active);
-  s.counters.boundsCulled += Count(active & ~live);
+  const uint32_t live = Visit(n.bounds, L, w, active, s);
   if (!live) return;
   switch (n.kind) {
     case NodeKind::kPrimitive:
@@ -267,26 +278,18 @@ uint32_t PacketTracer::FirstIn(int32_t node, const Lanes& L, const Windows& w, u
     return DifferenceFirstIn(node, L, w, active, b, s, ps, depth);
   switch (n.kind) {
     case NodeKind::kPrimitive: {
-      s.counters.nodesVisited += Count(active);
-      const uint32_t live = BoundsMask(n.bounds, L, w, active);
-      s.counters.boundsCulled += Count(active & ~live);
+      const uint32_t live = Visit(n.bounds, L, w, active, s);
       if (!live) return 0;
       LaneSpans& l = ps.Push();
       EvalLeaf(n.leaf, L, w, live, l, s, ps);
-      ForEachLane(live, [&](size_t i) {
-        if (l[i].empty()) return;
-        b[i] = l[i].front().in;
-        found |= 1u << i;
-      });
+      found = FirstIns(l, live, b);
       ps.Pop();
       return found;
     }
 
     case NodeKind::kUnion:
     case NodeKind::kGroup: {
-      s.counters.nodesVisited += Count(active);
-      const uint32_t live = BoundsMask(n.bounds, L, w, active);
-      s.counters.boundsCulled += Count(active & ~live);
+      const uint32_t live = Visit(n.bounds, L, w, active, s);
       Windows window = w;
       uint32_t open = live;
       Boundary cb[kPacketLanes];
@@ -306,20 +309,14 @@ uint32_t PacketTracer::FirstIn(int32_t node, const Lanes& L, const Windows& w, u
     case NodeKind::kIntersection: {
       LaneSpans& l = ps.Push();
       Eval(node, L, w, active, l, s, ps, depth);
-      ForEachLane(active, [&](size_t i) {
-        if (l[i].empty()) return;
-        b[i] = l[i].front().in;
-        found |= 1u << i;
-      });
+      found = FirstIns(l, active, b);
       ps.Pop();
       return found;
     }
 
     case NodeKind::kDifference: {
       // Without a BVH the scalar code subtracts within one window, the whole range.
-      s.counters.nodesVisited += Count(active);
-      const uint32_t live = BoundsMask(n.bounds, L, w, active);
-      s.counters.boundsCulled += Count(active & ~live);
+      const uint32_t live = Visit(n.bounds, L, w, active, s);
       if (!live) return 0;
       LaneSpans& minuend = ps.Push();
       LaneSpans& out = ps.Push();
@@ -330,11 +327,7 @@ uint32_t PacketTracer::FirstIn(int32_t node, const Lanes& L, const Windows& w, u
         out[i].Clip(L.Range(w, i));
       });
       Subtract(node, L, lanes, out, s, ps, depth);
-      ForEachLane(lanes, [&](size_t i) {
-        if (out[i].empty()) return;
-        b[i] = out[i].front().in;
-        found |= 1u << i;
-      });
+      found = FirstIns(out, lanes, b);
       ps.Pop(2);
       return found;
     }
@@ -345,9 +338,7 @@ uint32_t PacketTracer::FirstIn(int32_t node, const Lanes& L, const Windows& w, u
 uint32_t PacketTracer::UnionFirstIn(const CsgTree::OpNode& n, const Lanes& L, const Windows& w,
                                     uint32_t active, Boundary* b, EvalScratch& s, PacketScratch& ps,
                                     size_t depth) const {
-  s.counters.nodesVisited += Count(active);
-  const uint32_t live = BoundsMask(n.bounds, L, w, active);
-  s.counters.boundsCulled += Count(active & ~live);
+  const uint32_t live = Visit(n.bounds, L, w, active, s);
   // Each lane keeps its earliest first in; on a tie the child first in the children's order.
   // Each child is read up to the lane's best hit so far, included (the next double up): the
   // order of the visits changes the work, not the answer.
@@ -380,9 +371,7 @@ uint32_t PacketTracer::DifferenceFirstIn(int32_t node, const Lanes& L, const Win
   // The scalar FirstIn's windows, lane by lane in lockstep: each lane subtracts within a window
   // from its minuend's entry, widened fourfold until it holds a hit.
   const CsgTree::OpNode& n = tree_.nodes_[node];
-  s.counters.nodesVisited += Count(active);
-  const uint32_t live = BoundsMask(n.bounds, L, w, active);
-  s.counters.boundsCulled += Count(active & ~live);
+  const uint32_t live = Visit(n.bounds, L, w, active, s);
   if (!live) return 0;
   LaneSpans& minuend = ps.Push();
   LaneSpans& out = ps.Push();

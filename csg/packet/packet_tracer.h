@@ -77,7 +77,12 @@ class PacketTracer {
 
   // What is left of each lane's spans, [first in, last out]: the window of the next operand.
   static Windows Extents(const LaneSpans& l, uint32_t lanes);
-  uint32_t BoundsMask(const Bounds3& b, const Lanes& L, const Windows& w, uint32_t active) const;
+  // The lanes of active whose rays meet box b within their windows; counts the visit and the
+  // culled lanes as the scalar walk does.
+  uint32_t Visit(const Bounds3& b, const Lanes& L, const Windows& w, uint32_t active,
+                 EvalScratch& s) const;
+  // Each lane's first span's in (the lanes with spans: the result).
+  static uint32_t FirstIns(const LaneSpans& l, uint32_t lanes, Boundary* b);
   void EvalLeaf(uint32_t leaf, const Lanes& L, const Windows& w, uint32_t active, LaneSpans& out,
                 EvalScratch& s, PacketScratch& ps) const;
   void Eval(int32_t node, const Lanes& L, const Windows& w, uint32_t active, LaneSpans& out,
