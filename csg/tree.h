@@ -242,8 +242,15 @@ class CsgTree {
   // Occluded's rule on one node read as a solid, evaluated first within [-halfWidth, tLight].
   bool OccludedNode(int32_t node, const Ray& r, double tLight, uint32_t ownLeaf, double halfWidth,
                     EvalScratch& s, Boundary* blocker) const;
-  // Whether node's spans have a surface boundary in (0, tLight) (one goes to *blocker).
-  bool CrossesSurface(int32_t node, const Ray& r, double tLight, EvalScratch& s,
+  enum class ShadowVerdict : uint8_t { kLit, kBlocked, kUndecided };
+  // OccludedNode on a union, decided from the operands that meet the window [-halfWidth,
+  // halfWidth]: where the ray is outside them at its end (a lit point's shadow ray leaves its
+  // solid), any operand's crossing beyond blocks, and the search stops at the first.
+  // kUndecided when the window cannot tell.
+  ShadowVerdict UnionOccluded(int32_t node, const Ray& r, double tLight, uint32_t ownLeaf,
+                              double halfWidth, EvalScratch& s, Boundary* blocker) const;
+  // Whether node's spans have a surface boundary inside segment (one goes to *blocker).
+  bool CrossesSurface(int32_t node, const Ray& r, TRange segment, EvalScratch& s,
                       Boundary* blocker) const;
   bool ContainsTall(const Vec3& p) const;
 

@@ -255,6 +255,10 @@ bool CsgTree::OwnLeafCrossing(uint32_t ownLeaf, const Ray& r, double h, EvalScra
 
 bool CsgTree::OccludedNode(int32_t node, const Ray& r, double tLight, uint32_t ownLeaf, double h,
                            EvalScratch& s, Boundary* blocker) const {
+  if (nodes_[node].kind == NodeKind::kUnion && h < tLight) {
+    const ShadowVerdict v = UnionOccluded(node, r, tLight, ownLeaf, h, s, blocker);
+    if (v != ShadowVerdict::kUndecided) return v == ShadowVerdict::kBlocked;
+  }
   SpanList& l = s.Push();
   bool decided = false, blocked = false;
   size_t own = 0;
@@ -281,14 +285,79 @@ bool CsgTree::OccludedNode(int32_t node, const Ray& r, double tLight, uint32_t o
   return blocked;
 }
 
-bool CsgTree::CrossesSurface(int32_t node, const Ray& r, double tLight, EvalScratch& s,
+CsgTree::ShadowVerdict CsgTree::UnionOccluded(int32_t node, const Ray& r, double tLight,
+                                              uint32_t ownLeaf, double h, EvalScratch& s,
+                                              Boundary* blocker) const {
+  const OpNode& n = nodes_[node];
+  // A taller union's operands may be tall too: the explicit-stack evaluation reuses this
+  // level's candidate list.
+  if (n.height > kMaxRecursiveHeight) return ShadowVerdict::kUndecided;
+  const TRange shadow{-h, tLight};
+  ++s.counters.nodesVisited;
+  if (!n.bounds.IntersectP(r, s.invDir, shadow, nullptr, nullptr)) {
+    ++s.counters.boundsCulled;
+    return ShadowVerdict::kLit;  // no boundary at all
+  }
+  std::vector<uint32_t>& cand = s.Candidates(0);
+  cand.clear();
+  if (n.bvh)
+    n.bvh->Query(r, shadow, cand);
+  else
+    for (uint32_t i = 0; i < n.children.size(); ++i) cand.push_back(i);
+  // The operands whose boxes meet the window [-h, h] are the union there: evaluated and merged
+  // over the whole segment; the others (kept at the front of cand) only if it comes to them.
+  const TRange window{-h, h};
+  std::vector<const SpanList*>& lists = s.ListPtrs(0);
+  lists.clear();
+  size_t farCount = 0, pushed = 0;
+  for (uint32_t i : cand) {
+    const int32_t c = n.children[i];
+    if (!nodes_[c].bounds.IntersectP(r, s.invDir, window, nullptr, nullptr)) {
+      cand[farCount++] = i;
+      continue;
+    }
+    SpanList& l = s.Push();
+    ++pushed;
+    Eval(c, r, shadow, l, s, 1);
+    if (!l.empty()) lists.push_back(&l);
+  }
+  SpanList& near = s.Push();
+  ++pushed;
+  near.clear();
+  if (lists.size() == 1) {
+    near = *lists[0];
+  } else if (lists.size() == 2) {
+    Union(*lists[0], *lists[1], near);
+    ++s.counters.merges;
+  } else if (lists.size() > 2) {
+    UnionAll(lists.data(), lists.size(), near, s.Events());
+    s.counters.merges += lists.size() - 1;
+  }
+  bool decided = false;
+  const size_t own = OwnByTag(near, ownLeaf, h, &decided);
+  ShadowVerdict v = ShadowVerdict::kUndecided;
+  if (decided && BlockedExcept(near, own, h, blocker)) {
+    v = ShadowVerdict::kBlocked;  // within (0, h) the near operands are the whole union
+  } else if (decided && OutsideAt(near, h)) {
+    // Outside every operand at t = h, the union's next boundary is any operand's first one
+    // beyond: the first operand found crossing (h, tLight) decides.
+    v = BlockedExcept(near, own, tLight, blocker) ? ShadowVerdict::kBlocked : ShadowVerdict::kLit;
+    for (size_t k = 0; k < farCount && v == ShadowVerdict::kLit; ++k)
+      if (CrossesSurface(n.children[cand[k]], r, TRange{h, tLight}, s, blocker))
+        v = ShadowVerdict::kBlocked;
+  }
+  s.Pop(pushed);
+  return v;
+}
+
+bool CsgTree::CrossesSurface(int32_t node, const Ray& r, TRange segment, EvalScratch& s,
                              Boundary* blocker) const {
   SpanList& l = s.Push();
-  EvalSubtree(node, r, TRange{0, tLight}, l, s, 1);
+  EvalSubtree(node, r, segment, l, s, 1);
   bool blocked = false;
   for (size_t k = 0; k < 2 * l.size() && !blocked; ++k) {
     const Boundary& b = l.BoundaryAt(k);
-    if (b.IsSurface() && b.t > 0 && b.t < tLight) {
+    if (b.IsSurface() && b.t > segment.min && b.t < segment.max) {
       if (blocker) *blocker = b;
       blocked = true;
     }
@@ -329,7 +398,7 @@ bool CsgTree::GroupOccluded(const Ray& r, double tLight, uint32_t ownLeaf, doubl
         groups.push_back(c);
         return true;
       }
-      blocked = CrossesSurface(c, r, tLight, s, blocker);
+      blocked = CrossesSurface(c, r, TRange{0, tLight}, s, blocker);
       return !blocked;  // any blocker will do
     };
     if (n.bvh) {

@@ -65,4 +65,11 @@ inline bool BlockedExcept(const SpanList& l, size_t own, double tLight, Boundary
   return false;
 }
 
+// Whether t lies outside every span of l (a span's ends are inside).
+inline bool OutsideAt(const SpanList& l, double t) {
+  for (const Span& sp : l)
+    if (sp.in.t <= t && t <= sp.out.t) return false;
+  return true;
+}
+
 }  // namespace csgrt

@@ -520,11 +520,20 @@ uint32_t PacketTracer::Occluded(const simd::RayPacket& rays, uint32_t active,
     if (h[i] < kInf) windowed |= 1u << i;
   });
   scalar(lanes & ~windowed);
-  if (!windowed) return blocked;
+  uint32_t general = windowed;
+  if (n.kind == NodeKind::kUnion) {
+    uint32_t pastWindow = 0;
+    ForEachLane(windowed, [&](size_t i) {
+      if (h[i] < w.hi[i]) pastWindow |= 1u << i;
+    });
+    general &= ~pastWindow;
+    general |= UnionOccluded(root, L, w, h, ownLeaf, pastWindow, &blocked, s, ps);
+  }
+  if (!general) return blocked;
   LaneSpans& l = ps.Push();
-  Eval(root, L, w, windowed, l, s, ps, 0);
+  Eval(root, L, w, general, l, s, ps, 0);
   uint32_t undecided = 0;
-  ForEachLane(windowed, [&](size_t i) {
+  ForEachLane(general, [&](size_t i) {
     bool decided = false;
     const size_t own = OwnByTag(l[i], ownLeaf[i], h[i], &decided);
     if (!decided)
@@ -535,6 +544,98 @@ uint32_t PacketTracer::Occluded(const simd::RayPacket& rays, uint32_t active,
   ps.Pop();
   scalar(undecided);
   return blocked;
+}
+
+uint32_t PacketTracer::UnionOccluded(int32_t node, const Lanes& L, const Windows& shadow,
+                                     const double* h, const uint32_t* ownLeaf, uint32_t active,
+                                     uint32_t* blocked, EvalScratch& s, PacketScratch& ps) const {
+  if (!active) return 0;
+  const CsgTree::OpNode& n = tree_.nodes_[node];
+  const uint32_t live = Visit(n.bounds, L, shadow, active, s);
+  if (!live) return 0;
+  std::vector<std::pair<uint32_t, uint32_t>>& cand = ps.Candidates(0);
+  cand.clear();
+  if (n.bvh)
+    Candidates(n, L, shadow, live, cand);
+  else
+    for (uint32_t c = 0; c < n.children.size(); ++c) cand.emplace_back(c, live);
+  // The near operands per lane (boxes meeting [-h, h]) over the whole segment; each candidate
+  // keeps the lanes for which it is far.
+  Windows window;
+  ForEachLane(live, [&](size_t i) {
+    window.lo[i] = -h[i];
+    window.hi[i] = h[i];
+  });
+  const size_t m = cand.size();
+  std::vector<uint32_t>& nearOf = ps.nearLanes_;
+  nearOf.clear();
+  const size_t first = ps.top_;
+  for (size_t c = 0; c < m; ++c) {
+    const int32_t child = n.children[cand[c].first];
+    const uint32_t nearLanes =
+        simd::BoxHits(tree_.nodes_[child].bounds, L.soa, window.lo, window.hi, cand[c].second);
+    cand[c].second &= ~nearLanes;
+    if (!nearLanes) continue;
+    nearOf.push_back(nearLanes);
+    Eval(child, L, shadow, nearLanes, ps.Push(), s, ps, 1);
+  }
+  const size_t pushed = nearOf.size();
+  LaneSpans& near = ps.Push();
+  std::vector<const SpanList*>& ptrs = s.ListPtrs(0);
+  uint32_t outside = 0, undecided = 0;
+  ForEachLane(live, [&](size_t i) {
+    ptrs.clear();
+    for (size_t c = 0; c < pushed; ++c)
+      if (nearOf[c] >> i & 1 && !(*ps.lists_[first + c])[i].empty())
+        ptrs.push_back(&(*ps.lists_[first + c])[i]);
+    SpanList& l = near[i];
+    l.clear();
+    if (ptrs.size() == 1) {
+      l = *ptrs[0];
+    } else if (ptrs.size() == 2) {
+      Union(*ptrs[0], *ptrs[1], l);
+      ++s.counters.merges;
+    } else if (ptrs.size() > 2) {
+      UnionAll(ptrs.data(), ptrs.size(), l, s.Events());
+      s.counters.merges += ptrs.size() - 1;
+    }
+    bool decided = false;
+    const size_t own = OwnByTag(l, ownLeaf[i], h[i], &decided);
+    if (decided && BlockedExcept(l, own, h[i], nullptr))
+      *blocked |= 1u << i;
+    else if (!decided || !OutsideAt(l, h[i]))
+      undecided |= 1u << i;
+    else if (BlockedExcept(l, own, shadow.hi[i], nullptr))
+      *blocked |= 1u << i;
+    else
+      outside |= 1u << i;
+  });
+  ps.Pop(pushed + 1);
+  // Past the window, each lane stops at the first far operand crossing it (CrossesSurface).
+  Windows past;
+  ForEachLane(outside, [&](size_t i) {
+    past.lo[i] = h[i];
+    past.hi[i] = shadow.hi[i];
+  });
+  uint32_t pending = outside;
+  for (size_t c = 0; c < m && pending; ++c) {
+    const uint32_t lanes = cand[c].second & pending;
+    if (!lanes) continue;
+    LaneSpans& spans = ps.Push();
+    Eval(n.children[cand[c].first], L, past, lanes, spans, s, ps, 1);
+    ForEachLane(lanes, [&](size_t i) {
+      for (size_t k = 0; k < 2 * spans[i].size(); ++k) {
+        const Boundary& b = spans[i].BoundaryAt(k);
+        if (b.IsSurface() && b.t > past.lo[i] && b.t < past.hi[i]) {
+          pending &= ~(1u << i);
+          *blocked |= 1u << i;
+          return;
+        }
+      }
+    });
+    ps.Pop();
+  }
+  return undecided;
 }
 
 }  // namespace csgrt

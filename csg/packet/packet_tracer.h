@@ -47,7 +47,8 @@ class PacketScratch {
   // A deque: growing it while an outer level holds a reference must not move that one.
   std::deque<std::vector<std::pair<uint32_t, uint32_t>>> candidates_;
   size_t top_ = 0;
-  simd::RayPacket objectRays_;  // a leaf's active lanes in its object space
+  std::vector<uint32_t> nearLanes_;  // a union's near operands' lanes (UnionOccluded)
+  simd::RayPacket objectRays_;       // a leaf's active lanes in its object space
   simd::PacketSpans leafSpans_;
   SpanList tmp_;
 };
@@ -102,6 +103,11 @@ class PacketTracer {
                              Boundary* b, EvalScratch& s, PacketScratch& ps, size_t depth) const;
   uint32_t FirstIn(int32_t node, const Lanes& L, const Windows& w, uint32_t active, Boundary* b,
                    EvalScratch& s, PacketScratch& ps, size_t depth) const;
+  // CsgTree::UnionOccluded for the lanes of active (shadow: their [-h, t_light]): adds the lanes
+  // it finds blocked to *blocked, returns the lanes it cannot decide.
+  uint32_t UnionOccluded(int32_t node, const Lanes& L, const Windows& shadow, const double* h,
+                         const uint32_t* ownLeaf, uint32_t active, uint32_t* blocked,
+                         EvalScratch& s, PacketScratch& ps) const;
 
   const CsgTree& tree_;
   std::vector<LeafKind> leafKinds_;

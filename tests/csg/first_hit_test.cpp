@@ -275,6 +275,64 @@ TEST(Occluded, MatchesTheShadowRuleOnFullSpans) {
   EXPECT_LT(blocked, queries * 9 / 10);
 }
 
+TEST(Occluded, WideUnionsMatchTheShadowRuleOnFullSpans) {
+  // A shadow ray that leaves a union stops at the first operand it crosses: on wide unions
+  // (a BVH; overlapping spheres and boxes sharing faces on the grid) that must still be what
+  // the rule on the full spans says.
+  size_t queries = 0, blocked = 0;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    RandomTrees g(7000 + seed);
+    std::vector<NodePtr> kids;
+    const int count = 4 + static_cast<int>(seed % 5) * 10;
+    for (int i = 0; i < count; ++i) kids.push_back(g.Tree(i % 4 == 0 ? 2 : 0));
+    const CsgTree tree(*MakeUnion(std::move(kids)));
+    EvalScratch s;
+    for (int i = 0; i < 150; ++i) {
+      const Ray r = RandomRay(g);
+      Boundary hit;
+      if (!tree.FirstHit(r, TRange{0, kInf}, &hit, s)) continue;
+      const Vec3 p = r.At(hit.t);
+      for (int j = 0; j < 3; ++j) {
+        Ray shadow{p, Vec3(g.Uniform(-4, 4), g.Uniform(-4, 4), g.Uniform(-4, 4)) - p};
+        double tLight = 1;
+        if (j == 2) {
+          shadow.d = Vec3(g.Uniform(-1, 1), g.Uniform(-1, 1), g.Uniform(-1, 1));
+          tLight = kInf;
+        }
+        const bool want = OccludedFromSpans(tree, shadow, tLight, hit.leaf, s);
+        ++queries;
+        blocked += want;
+        ASSERT_EQ(tree.Occluded(shadow, tLight, hit.leaf, s), want)
+            << "seed " << 7000 + seed << " ray " << i << " light " << j;
+      }
+    }
+  }
+  EXPECT_GT(queries, 3000u);
+  EXPECT_GT(blocked, queries / 10);
+  EXPECT_LT(blocked, queries * 9 / 10);
+}
+
+TEST(Occluded, AShadowRayThroughAUnionStopsAtTheFirstBlocker) {
+  // 200 spheres in a row: a shadow ray from the first one's far side along the row is blocked
+  // by the second; the others are never tested.
+  std::vector<NodePtr> balls;
+  for (int i = 0; i < 200; ++i)
+    balls.push_back(MakePrimitive(std::make_shared<Sphere>(Vec3(3.0 * i, 0, 0), 1.0)));
+  const CsgTree tree(*MakeUnion(std::move(balls)));
+  EvalScratch s;
+  Boundary hit;
+  ASSERT_TRUE(tree.FirstHit(Ray{Vec3(0.6, 0, 5), Vec3(0, 0, -1)}, TRange{0, kInf}, &hit, s));
+  const Vec3 p = Ray{Vec3(0.6, 0, 5), Vec3(0, 0, -1)}.At(hit.t);  // (0.6, 0, 0.8) on the first ball
+  ASSERT_EQ(hit.leaf, 0u);
+  s.counters = {};
+  EXPECT_TRUE(tree.Occluded(Ray{p, Vec3(1000, 0, 0)}, 1, hit.leaf, s));
+  EXPECT_LE(s.counters.primitiveTests, 4u);
+  // Lit the other way: nothing stands between it and the light.
+  s.counters = {};
+  EXPECT_FALSE(tree.Occluded(Ray{p, Vec3(0, 0, 10)}, 1, hit.leaf, s));
+  EXPECT_LE(s.counters.primitiveTests, 4u);
+}
+
 TEST(Occluded, LightInsideTheSolidLightsItsInnerWall) {
   // Inside a hollow box the inner wall is lit by a light in the cavity, and a ball in the
   // cavity casts a shadow.
