@@ -1,6 +1,8 @@
 #include "csg/base/bvh.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace csgrt {
@@ -23,6 +25,30 @@ Bvh::Bvh(const std::vector<Bounds3>& items, int maxLeafSize) {
   nodes_.reserve(2 * idx.size());
   Build(idx, centroids, items, 0, static_cast<uint32_t>(idx.size()), std::max(1, maxLeafSize), 0);
   order_ = std::move(idx);
+}
+
+namespace {
+
+// The float nearest x on the side of dir (a box's low side rounds down, its high side up).
+float RoundOutwards(double x, float dir) {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  if (x > kMax) return dir > 0 ? std::numeric_limits<float>::infinity() : static_cast<float>(kMax);
+  if (x < -kMax)
+    return dir < 0 ? -std::numeric_limits<float>::infinity() : static_cast<float>(-kMax);
+  const float f = static_cast<float>(x);
+  if (dir < 0 ? static_cast<double>(f) > x : static_cast<double>(f) < x)
+    return std::nextafter(f, dir);
+  return f;
+}
+
+}  // namespace
+
+void Bvh::Node::SetBounds(const Bounds3& b) {
+  constexpr float kInfF = std::numeric_limits<float>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = RoundOutwards(b.lo[k], -kInfF);
+    hi[k] = RoundOutwards(b.hi[k], kInfF);
+  }
 }
 
 namespace {
@@ -111,7 +137,7 @@ uint32_t Bvh::Build(std::vector<uint32_t>& idx, std::vector<Vec3>& centroids,
     b.Extend(items[idx[i]]);
     cb.Extend(centroids[idx[i]]);
   }
-  nodes_[me].bounds = b;
+  nodes_[me].SetBounds(b);
   if (end - begin <= static_cast<uint32_t>(maxLeaf)) {
     nodes_[me].first = begin;
     nodes_[me].count = end - begin;

@@ -45,12 +45,22 @@ class Bvh {
   const Bounds3& RootBounds() const { return root_; }
 
  private:
+  // A node's box in floats, rounded outwards: it holds the box of doubles it stands for, so
+  // the slab test on it (in doubles) culls nothing that box would keep, and a node is half the
+  // size (32 bytes: two to a cache line).
   struct Node {
-    Bounds3 bounds;
+    float lo[3] = {}, hi[3] = {};
     uint32_t first = 0;  // leaf: first index into order_; inner: index of the right child
     uint32_t count = 0;  // leaf: item count; inner: 0 (left child follows this node)
-    uint8_t axis = 0;
+    void SetBounds(const Bounds3& b);
+    Bounds3 Bounds() const {
+      Bounds3 b;
+      b.lo = Vec3(lo[0], lo[1], lo[2]);
+      b.hi = Vec3(hi[0], hi[1], hi[2]);
+      return b;
+    }
   };
+  static_assert(sizeof(Node) == 32);
   uint32_t Build(std::vector<uint32_t>& idx, std::vector<Vec3>& centroids,
                  const std::vector<Bounds3>& items, uint32_t begin, uint32_t end, int maxLeaf,
                  uint32_t depth);
@@ -78,7 +88,7 @@ void Bvh::Traverse(const Ray& r, TRange* range, Visit&& visit, double pad) const
   int sp = 0;
   double t0, t1;
   const Vec3 invDir = r.d.cwiseInverse();  // once per query, not per box
-  if (!nodes_[0].bounds.IntersectP(r, invDir, *range, &t0, &t1, pad)) return;
+  if (!nodes_[0].Bounds().IntersectP(r, invDir, *range, &t0, &t1, pad)) return;
   stack[sp++] = {0, t0};
   while (sp > 0) {
     const Entry e = stack[--sp];
@@ -92,8 +102,8 @@ void Bvh::Traverse(const Ray& r, TRange* range, Visit&& visit, double pad) const
     // Push the far child first so the near one is visited first.
     const uint32_t left = e.node + 1, right = n.first;
     double la, lb, ra, rb;
-    const bool hl = nodes_[left].bounds.IntersectP(r, invDir, *range, &la, &lb, pad);
-    const bool hr = nodes_[right].bounds.IntersectP(r, invDir, *range, &ra, &rb, pad);
+    const bool hl = nodes_[left].Bounds().IntersectP(r, invDir, *range, &la, &lb, pad);
+    const bool hr = nodes_[right].Bounds().IntersectP(r, invDir, *range, &ra, &rb, pad);
     if (hl && hr) {
       if (la <= ra) {
         stack[sp++] = {right, ra};
@@ -121,7 +131,7 @@ void Bvh::TraverseLanes(uint32_t active, Hits&& hits, Visit&& visit) const {
   Entry stack[128];
   int sp = 0;
   double t = 0;
-  const uint32_t root = hits(nodes_[0].bounds, active, &t);
+  const uint32_t root = hits(nodes_[0].Bounds(), active, &t);
   if (root) stack[sp++] = {0, root};
   while (sp > 0) {
     const Entry e = stack[--sp];
@@ -132,8 +142,8 @@ void Bvh::TraverseLanes(uint32_t active, Hits&& hits, Visit&& visit) const {
     }
     const uint32_t left = e.node + 1, right = n.first;
     double tl = 0, tr = 0;
-    const uint32_t ml = hits(nodes_[left].bounds, e.mask, &tl);
-    const uint32_t mr = hits(nodes_[right].bounds, e.mask, &tr);
+    const uint32_t ml = hits(nodes_[left].Bounds(), e.mask, &tl);
+    const uint32_t mr = hits(nodes_[right].Bounds(), e.mask, &tr);
     // Push the far child first so the near one is visited first.
     const bool leftFirst = !mr || (ml && tl <= tr);
     const Entry near = leftFirst ? Entry{left, ml} : Entry{right, mr};

@@ -103,6 +103,38 @@ TEST(Bvh, QueryIsCompleteOnCoincidentBoxes) {
   ExpectQueriesComplete(same, 2, 13);
 }
 
+TEST(Bvh, FloatNodesKeepRaysInTheFacePlanesOfTheirItems) {
+  // The nodes hold their boxes in floats, rounded outwards: items at coordinates no float
+  // holds (tenths, 1e-9 apart), far beyond the float range, and rays running exactly in their
+  // faces' planes, which the items' own boxes (in doubles) still touch.
+  std::vector<Bounds3> items;
+  for (int k = 0; k < 64; ++k) {
+    const double x = 0.1 + k * 1e-9, y = -0.3 - k * 1e-9;
+    items.emplace_back(Vec3(x, y, 0.7), Vec3(x + 1e-9, y + 0.1, 0.7 + 1e-9));
+  }
+  items.emplace_back(Vec3(1e39, -1, -1), Vec3(2e39, 1, 1));
+  items.emplace_back(Vec3(-2e39, -1, -1), Vec3(-1e39, 1, 1));
+  const Bvh bvh(items);
+  std::vector<uint32_t> out;
+  size_t checked = 0;
+  for (uint32_t i = 0; i < items.size(); ++i) {
+    const Bounds3& b = items[i];
+    // Along x, in the planes y = lo, y = hi, z = lo and z = hi, from beyond the box.
+    for (const double y : {b.lo.y(), b.hi.y()})
+      for (const double z : {b.lo.z(), b.hi.z()}) {
+        for (const double dir : {1.0, -1.0}) {
+          const Ray r{Vec3(dir > 0 ? -4e39 : 4e39, y, z), Vec3(dir, 0, 0)};
+          if (!b.IntersectP(r, TRange{0, kInf}, nullptr, nullptr)) continue;
+          out.clear();
+          bvh.Query(r, TRange{0, kInf}, out);
+          ASSERT_TRUE(std::count(out.begin(), out.end(), i)) << "item " << i;
+          ++checked;
+        }
+      }
+  }
+  EXPECT_GT(checked, 4 * items.size());
+}
+
 TEST(Bvh, GeometricSizesStayWithinTheTraversalStack) {
   const std::vector<Bounds3> items = Geometric(1000);
   const Bvh bvh(items);
