@@ -1,25 +1,28 @@
 #include "render/readers/shapes2d/projection.h"
 
 #include <Eigen/Cholesky>
+#include <polyclipping/clipper.hpp>
+
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "csg/reference/mesh_boolean.h"
+#include "csg/tree.h"
 #include "primitives/box.h"
+#include "primitives/box_mesh.h"
 #include "primitives/cone.h"
 #include "primitives/mesh.h"
 #include "primitives/sphere.h"
 #include "render/readers/shapes2d/hull2d.h"
-
-#include <functional>
-#include <unordered_map>
-
-#include "csg/tree.h"
 #include "render/tile_scheduler.h"
 
 namespace csgrt {
@@ -27,21 +30,6 @@ namespace csgrt {
 namespace {
 
 Vec3 Apply(const Mat4& m, const Vec3& p) { return (m * p.homogeneous()).head<3>(); }
-
-// A box as the closed, outward mesh of its corners (corner c has bit 0 for x, 1 for y, 2 for z).
-PolyMesh BoxMesh(const Box& b) {
-  PolyMesh mesh;
-  for (int c = 0; c < 8; ++c)
-    mesh.vertices.emplace_back(c & 1 ? b.hi().x() : b.lo().x(), c & 2 ? b.hi().y() : b.lo().y(),
-                               c & 4 ? b.hi().z() : b.lo().z());
-  const uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    mesh.triangles.push_back({q[0], q[1], q[2]});
-    mesh.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return mesh;
-}
 
 // The z = 0 section of a closed mesh under m: the loops of its triangles' crossing segments,
 // filled even-odd. A vertex on the plane counts as above it (a symbolic shift), so no segment
@@ -144,19 +132,92 @@ Shape2Ptr SphereShadow(const Sphere& s, const Mat4& m) {
   return Ellipse(p0.head<2>(), l);
 }
 
+// ---- A mesh's shadow, as openscad computes it ----
+//
+// openscad projects every triangle of the child's mesh, turns each counter-clockwise, unites them
+// with Clipper at its 2^16 grid (non-zero fill; the result as plain paths) and unites that again
+// into a tree, which it cleans (ClipperUtils::process, then the children's union). Two changes
+// here keep thousands of triangles fast without changing the region:
+//   - Clipper's tree output compares each new outline with all the others (quadratic in the
+//     triangles): the first union writes plain paths, as openscad's does, and only the second,
+//     over a few hundred outlines, builds the tree (SanitizePaths).
+//   - For a closed, consistently oriented mesh only the triangles that keep their orientation
+//     on the grid are united. The projection of a closed surface covers every point as often
+//     with one orientation as with the other (its degree is zero), so a point a triangle covers
+//     is also covered by one of positive orientation: the union is the same region, from half the
+//     triangles, without the front and back layers overlapping everywhere.
+
+constexpr double kClipperGrid = 65536.0;                 // OpenSCAD 2021's fixed Clipper scale
+constexpr double kClipperRange = 4611686018427387904.0;  // 2^62: beyond it Clipper refuses
+
+using GridPoint = std::array<int64_t, 2>;
+
+// x * 2^16 truncated toward zero, as SanitizePaths converts (polygons.h).
+GridPoint OnClipperGrid(const Vec3& p) {
+  const double x = p.x() * kClipperGrid, y = p.y() * kClipperGrid;
+  if (!(std::abs(x) < kClipperRange) || !(std::abs(y) < kClipperRange))
+    throw std::invalid_argument(
+        "projected point (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) +
+        ") is not finite or beyond Clipper's range (|coordinate| < 7.0e13)");
+  return {static_cast<int64_t>(x), static_cast<int64_t>(y)};
+}
+
+// The sign of the triangle's area on the grid, exactly (the products need 127 bits).
+int GridOrientation(const GridPoint& a, const GridPoint& b, const GridPoint& c) {
+  __extension__ using Wide = __int128;
+  const Wide cross = Wide(b[0] - a[0]) * Wide(c[1] - a[1]) - Wide(b[1] - a[1]) * Wide(c[0] - a[0]);
+  return cross > 0 ? 1 : cross < 0 ? -1 : 0;
+}
+
+// Every edge used as often from a to b as from b to a: the triangles bound a volume (the
+// triangles of a boolean's result, an extrusion), not a sheet or a soup of unshared vertices.
+bool ClosedAndConsistent(const PolyMesh& mesh) {
+  std::unordered_map<uint64_t, int> balance;
+  balance.reserve(3 * mesh.triangles.size());
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = t[k], b = t[(k + 1) % 3];
+      const uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+      balance[key] += a < b ? 1 : -1;
+    }
+  for (const auto& [edge, count] : balance)
+    if (count != 0) return false;
+  return true;
+}
+
 Shape2Ptr MeshShadow(const PolyMesh& mesh, const Mat4& m) {
-  Paths2 tris;
+  std::vector<GridPoint> grid;
+  grid.reserve(mesh.vertices.size());
+  for (const Vec3& v : mesh.vertices) grid.push_back(OnClipperGrid(Apply(m, v)));
+  const bool closed = ClosedAndConsistent(mesh);
+  ClipperLib::Paths triangles;
+  triangles.reserve(mesh.triangles.size());
   for (const auto& t : mesh.triangles) {
-    std::vector<Vec2> p;
-    for (uint32_t i : t) p.push_back(Apply(m, mesh.vertices[i]).head<2>());
-    const double area =
-        (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
-    if (area == 0) continue;
-    if (area < 0) std::swap(p[1], p[2]);
-    tris.push_back(std::move(p));
+    const int orientation = GridOrientation(grid[t[0]], grid[t[1]], grid[t[2]]);
+    if (orientation == 0 || (closed && orientation < 0)) continue;
+    ClipperLib::Path path;
+    for (int k = 0; k < 3; ++k) {
+      const GridPoint& g = grid[t[orientation > 0 ? k : 2 - k]];
+      path.emplace_back(g[0], g[1]);
+    }
+    triangles.push_back(std::move(path));
   }
-  if (tris.empty()) return nullptr;
-  Polygons2 u = SanitizePaths(tris, FillRule::kNonZero);
+  if (triangles.empty()) return nullptr;
+  ClipperLib::Clipper clipper;
+  clipper.AddPaths(triangles, ClipperLib::ptSubject, true);
+  ClipperLib::Paths united;
+  clipper.Execute(ClipperLib::ctUnion, united, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  // Back to model units, exactly (a power of two), for the second union.
+  Paths2 outlines;
+  outlines.reserve(united.size());
+  for (const ClipperLib::Path& path : united) {
+    std::vector<Vec2> outline;
+    outline.reserve(path.size());
+    for (const ClipperLib::IntPoint& q : path)
+      outline.emplace_back(double(q.X) / kClipperGrid, double(q.Y) / kClipperGrid);
+    outlines.push_back(std::move(outline));
+  }
+  Polygons2 u = SanitizePaths(outlines, FillRule::kNonZero);
   if (u.paths.empty()) return nullptr;
   return Shape2::Polygon(std::move(u.paths));
 }
@@ -164,7 +225,8 @@ Shape2Ptr MeshShadow(const PolyMesh& mesh, const Mat4& m) {
 Shape2Ptr BoxShadow(const Box& b, const Mat4& m) {
   Polygons2 corners;
   corners.paths.emplace_back();
-  for (const Vec3& v : BoxMesh(b).vertices) corners.paths[0].push_back(Apply(m, v).head<2>());
+  for (const Vec3& v : BoxMesh(b.lo(), b.hi()).vertices)
+    corners.paths[0].push_back(Apply(m, v).head<2>());
   Polygons2 hull = OpenScadHull({corners});
   if (hull.paths.empty()) return nullptr;
   return Shape2::Polygon(std::move(hull.paths));
@@ -444,7 +506,8 @@ Shape2Ptr Cut(const Node& n, const Mat4& parent, ProjectionReport* report) {
   if (n.kind == NodeKind::kPrimitive) {
     const Primitive& p = *n.primitive;
     if (const auto* mesh = dynamic_cast<const Mesh*>(&p)) return MeshSection(mesh->polymesh(), m);
-    if (const auto* box = dynamic_cast<const Box*>(&p)) return MeshSection(BoxMesh(*box), m);
+    if (const auto* box = dynamic_cast<const Box*>(&p))
+      return MeshSection(BoxMesh(box->lo(), box->hi()), m);
     if (const auto* sphere = dynamic_cast<const Sphere*>(&p)) return SphereSection(*sphere, m);
     if (const auto* cyl = dynamic_cast<const Cylinder*>(&p)) return CylinderSection(*cyl, m);
     // A cone with two radii cuts to a conic piece clipped by its caps: traced.
@@ -467,7 +530,7 @@ bool PolyhedralCsg(const Node& n, const Mat4& parent, MeshCsg* out) {
     if (const auto* mesh = dynamic_cast<const Mesh*>(&p)) {
       out->leaf = mesh->polymesh();
     } else if (const auto* box = dynamic_cast<const Box*>(&p)) {
-      out->leaf = BoxMesh(*box);
+      out->leaf = BoxMesh(box->lo(), box->hi());
     } else {
       return false;
     }
