@@ -1,4 +1,4 @@
-// Triangle meshes for the tests: a box to build on, and the checks of the meshes the
+// Triangle meshes for the tests: the library's box to build on, and the checks of the meshes the
 // tessellations make (closed, oriented, their volume).
 #pragma once
 
@@ -8,25 +8,13 @@
 #include <map>
 #include <utility>
 
+#include "primitives/box_mesh.h"
 #include "primitives/polymesh.h"
 
 namespace csgrt::testing {
 
-// The axis-aligned box [lo, hi] as 12 triangles, outward and counter-clockwise; corner i has
-// bit 0 for x, bit 1 for y, bit 2 for z of lo or hi.
-inline PolyMesh BoxMesh(const Vec3& lo, const Vec3& hi) {
-  PolyMesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.push_back(
-        Vec3(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z()));
-  const uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    m.triangles.push_back({q[0], q[1], q[2]});
-    m.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return m;
-}
+// The box to build on is the library's (primitives/box_mesh.h).
+using csgrt::BoxMesh;
 
 // Closed and consistently oriented: every directed edge once and its reverse once; and no
 // triangle of zero area.

@@ -2,9 +2,12 @@
 // closed outlines as OpenSCAD 2021 reads them.
 #pragma once
 
+#include <filesystem>
 #include <string>
+#include <system_error>
 #include <vector>
 
+#include "csg/base/input_error.h"
 #include "csg/base/source_loc.h"
 #include "render/readers/openscad_facets.h"
 #include "render/readers/shapes2d/polygons.h"
@@ -36,6 +39,21 @@ struct Import2DResult {
   // it does not read).
   std::vector<std::pair<SourceLoc, std::string>> warnings;
 };
+
+// Before reading: spec.path is a regular file within spec.maxFileBytes, or InputError at the
+// file ("cannot open DXF file", "DXF file is N bytes, over the limit of M"); `format` names the
+// kind in the messages.
+inline void CheckImportFile(const Import2DSpec& spec, const std::string& format) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(spec.path, ec))
+    throw InputError(spec.path, 0, 0, "cannot open " + format + " file");
+  const auto size = std::filesystem::file_size(spec.path, ec);
+  if (ec) throw InputError(spec.path, 0, 0, "cannot read " + format + " file: " + ec.message());
+  if (spec.maxFileBytes > 0 && size > spec.maxFileBytes)
+    throw InputError(spec.path, 0, 0,
+                     format + " file is " + std::to_string(size) + " bytes, over the limit of " +
+                         std::to_string(spec.maxFileBytes));
+}
 
 // A file that cannot be read or is malformed throws InputError at its own FILE:LINE:COL (line 0
 // where the library gives no line).

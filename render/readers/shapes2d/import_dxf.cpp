@@ -15,7 +15,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <filesystem>
 #include <map>
 #include <unordered_map>
 
@@ -412,15 +411,7 @@ Paths2 ChainLines(std::vector<Line>& lines, SnapGrid& grid, int* firstOpenLine) 
 }  // namespace
 
 Import2DResult ImportDxf(const Import2DSpec& spec) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(spec.path, ec))
-    throw InputError(spec.path, 0, 0, "cannot open DXF file");
-  const auto size = std::filesystem::file_size(spec.path, ec);
-  if (ec) throw InputError(spec.path, 0, 0, "cannot read DXF file: " + ec.message());
-  if (spec.maxFileBytes > 0 && size > spec.maxFileBytes)
-    throw InputError(spec.path, 0, 0,
-                     "DXF file is " + std::to_string(size) + " bytes, over the limit of " +
-                         std::to_string(spec.maxFileBytes));
+  CheckImportFile(spec, "DXF");
   Reader reader(spec);
   DL_Dxf dxf;
   // The FILE reader: dxflib's stream reader does not report code/value pairs.

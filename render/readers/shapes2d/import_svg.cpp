@@ -27,7 +27,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <set>
@@ -689,15 +688,7 @@ ClipperLib::IntPoint ToClipper(const Vec2& v) {
 }  // namespace
 
 Import2DResult ImportSvg(const Import2DSpec& spec) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(spec.path, ec))
-    throw InputError(spec.path, 0, 0, "cannot open SVG file");
-  const auto size = std::filesystem::file_size(spec.path, ec);
-  if (ec) throw InputError(spec.path, 0, 0, "cannot read SVG file: " + ec.message());
-  if (spec.maxFileBytes > 0 && size > spec.maxFileBytes)
-    throw InputError(spec.path, 0, 0,
-                     "SVG file is " + std::to_string(size) + " bytes, over the limit of " +
-                         std::to_string(spec.maxFileBytes));
+  CheckImportFile(spec, "SVG");
   if (!(spec.dpi > 0) || !std::isfinite(spec.dpi))
     throw InputError(spec.path, 0, 0, "dpi must be a positive number");
 
