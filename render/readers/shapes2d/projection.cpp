@@ -169,14 +169,15 @@ int GridOrientation(const GridPoint& a, const GridPoint& b, const GridPoint& c) 
   return cross > 0 ? 1 : cross < 0 ? -1 : 0;
 }
 
-// Every edge used as often from a to b as from b to a: the triangles bound a volume (the
-// triangles of a boolean's result, an extrusion), not a sheet or a soup of unshared vertices.
+// Every edge used as often from a to b as from b to a (the triangles form a cycle: the surface
+// of a boolean's result, an extrusion), not a sheet or a soup of unshared vertices.
 bool ClosedAndConsistent(const PolyMesh& mesh) {
   std::unordered_map<uint64_t, int> balance;
   balance.reserve(3 * mesh.triangles.size());
   for (const auto& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) {
       const uint32_t a = t[k], b = t[(k + 1) % 3];
+      if (a == b) continue;  // a triangle with a repeated vertex has no area
       const uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
       balance[key] += a < b ? 1 : -1;
     }

@@ -11,7 +11,8 @@
 //     shadows). A sphere's is the ellipse of its map's xy rows, a cone's or cylinder's the hull
 //     of its two end disks' shadows (render/readers/shapes2d/hull2d.h), a box's the hull of its
 //     projected corners, both exact; a mesh's the union of its projected triangles through
-//     Clipper at OpenSCAD's 2^-16 grid, as openscad computes it (PolysetUtils::project).
+//     Clipper at OpenSCAD's 2^-16 grid, as openscad computes it (PolysetUtils::project), from
+//     only the triangles facing up when the mesh is closed (the same region, see MeshShadow).
 //     With --facets=openscad a difference or intersection (of meshes: every solid of that mode)
 //     is evaluated to a mesh with CGAL's corefinement (csg/reference/mesh_boolean.h) and its
 //     triangles' shadows are united the same way: openscad's outline.
