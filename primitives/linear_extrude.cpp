@@ -1,6 +1,8 @@
 #include "primitives/linear_extrude.h"
 
 #include <algorithm>
+#include <array>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -500,11 +502,73 @@ namespace csgrt {
 // 2 pi / (8 * 2^level) (a circle's step at that level), each slice turns by at most step and
 // scales by at most step, and the edges are cut into pieces of at most step * |q|max, so both
 // terms fall as step^2. These meshes are neither inside nor outside the solid: only kOnSurface.
+namespace {
+
+// A top collapsed to a segment (one scale component 0): the top section's vertices lie on one
+// line. Coincident ones become one vertex, the cap (all on the line) and triangles with a repeated
+// vertex are dropped, and a wall triangle with a side on the line is fanned from its third vertex
+// over the top vertices strictly inside that side (the same plane, split): the top ring is a closed
+// walk along the line, so its pieces then cancel in pairs and the mesh stays closed.
+// The top cap's own points (from topPoints on) lie on the line too, and only the cap uses them.
+void CollapseTopToSegment(uint32_t top, uint32_t perSlice, uint32_t topPoints, PolyMesh& m) {
+  std::vector<uint32_t> onLine;  // the distinct top vertices, sorted along the line
+  std::vector<uint32_t> weld(m.vertices.size());
+  std::iota(weld.begin(), weld.end(), 0u);
+  for (uint32_t i = top; i < top + perSlice; ++i) {
+    const auto same = std::find_if(onLine.begin(), onLine.end(),
+                                   [&](uint32_t j) { return m.vertices[j] == m.vertices[i]; });
+    if (same != onLine.end())
+      weld[i] = *same;
+    else
+      onLine.push_back(i);
+  }
+  if (onLine.size() < 2) return;
+  // Along the line's direction from the first vertex to the farthest one.
+  Vec3 dir = Vec3::Zero();
+  for (uint32_t j : onLine) {
+    const Vec3 d = m.vertices[j] - m.vertices[onLine[0]];
+    if (d.squaredNorm() > dir.squaredNorm()) dir = d;
+  }
+  auto along = [&](uint32_t j) { return (m.vertices[j] - m.vertices[onLine[0]]).dot(dir); };
+  std::sort(onLine.begin(), onLine.end(),
+            [&](uint32_t a, uint32_t b) { return along(a) < along(b); });
+  std::vector<size_t> rank(m.vertices.size(), size_t(-1));
+  for (size_t k = 0; k < onLine.size(); ++k) rank[onLine[k]] = k;
+  std::vector<std::array<uint32_t, 3>> kept;
+  for (std::array<uint32_t, 3> t : m.triangles) {
+    for (uint32_t& v : t) v = weld[v];
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;
+    int on = 0, off = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (rank[t[i]] != size_t(-1))
+        ++on;
+      else
+        off = i;
+    }
+    const bool capPoint = t[0] >= topPoints || t[1] >= topPoints || t[2] >= topPoints;
+    if (on == 3 || capPoint) continue;  // the collapsed cap
+    if (on < 2) {
+      kept.push_back(t);
+      continue;
+    }
+    // The side on the line runs from u to v (the triangle's order after the apex w).
+    const uint32_t w = t[off], u = t[(off + 1) % 3], v = t[(off + 2) % 3];
+    const size_t ru = rank[u], rv = rank[v];
+    const int stepDir = rv > ru ? 1 : -1;
+    uint32_t prev = u;
+    for (size_t k = ru; k != rv;) {
+      k = size_t(ptrdiff_t(k) + stepDir);
+      kept.push_back({w, prev, onLine[k]});
+      prev = onLine[k];
+    }
+  }
+  m.triangles = std::move(kept);
+}
+
+}  // namespace
+
 Tessellation LinearExtrude::Tessellate(int level, TessellationSide side, const Bounds3&) const {
   const bool ruled = phiRate_ == 0 && uniform_;
-  if ((scale_ == 0) != (scaleY_ == 0))
-    throw std::invalid_argument("tessellate: " + std::string(Name()) +
-                                " whose top collapses to a segment has no tessellation");
   ProfileRings rings;
   std::string why;
   double ringDeviation = 0;
@@ -543,7 +607,7 @@ Tessellation LinearExtrude::Tessellate(int level, TessellationSide side, const B
       for (const Vec2& q : r) reach = std::max(reach, q.norm());
     rings = CutEdges(rings, reach * step);
   }
-  const bool apex = scale_ == 0;
+  const bool apex = scale_ == 0 && scaleY_ == 0;
   const uint32_t perSlice = uint32_t(rings.VertexCount());
   double qmax = 0, edgeMax = 0;
   for (const auto& r : rings.rings)
@@ -609,6 +673,10 @@ Tessellation LinearExtrude::Tessellate(int level, TessellationSide side, const B
     }
     first += n;
   }
+
+  // Rings sharing a vertex: one mesh vertex there, so the caps meet both rings' walls.
+  if (rings.touching) WeldCoincidentVertices(m);
+  if ((scale_ == 0) != (scaleY_ == 0)) CollapseTopToSegment(top, perSlice, topPoints, m);
 
   const double sigmaMax = std::max({1.0, scale_, scaleY_});
   double wall = 0;

@@ -63,10 +63,11 @@ class LinearExtrude final : public Primitive {
  protected:
   // A closed mesh for the CGAL reference and for hull/minkowski, with a proven deviation
   // (linear_extrude.cpp): the profile is one polygon (holes and concave outlines included, its
-  // paths neither crossing nor touching; exact without twist and with a uniform scale) or one
-  // ellipse (an inscribed or circumscribed 8 * 2^level-gon). A twist or unequal scales are cut
-  // into slices, which gives an on-surface mesh only. Composite profiles, and a top collapsed to a
-  // segment, are refused (std::invalid_argument), naming what is missing.
+  // paths not crossing, touching only at points; exact without twist and with a uniform scale) or
+  // one ellipse (an inscribed or circumscribed 8 * 2^level-gon). A twist or unequal scales are cut
+  // into slices, which gives an on-surface mesh only. A top collapsed to a point or a segment
+  // closes the walls there (no top cap). Composite profiles are refused (std::invalid_argument),
+  // naming what is missing.
   Tessellation Tessellate(int level, TessellationSide side, const Bounds3& clip) const override;
 
  private:

@@ -561,6 +561,8 @@ Tessellation RotateExtrude::Tessellate(int level, TessellationSide side, const B
       mesh.triangles.push_back({idx[t[0]][n], idx[t[2]][n], idx[t[1]][n]});
     }
   }
+  // Rings sharing a vertex: one mesh vertex there, so the caps meet both rings' walls.
+  if (shape.touching) WeldCoincidentVertices(mesh);
   out.deviation = ringDeviation + rmaxRing * (1 - c);
   return out;
 }

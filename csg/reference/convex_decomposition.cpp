@@ -6,6 +6,7 @@
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polyhedron_3.h>
 #include <CGAL/convex_decomposition_3.h>
 
@@ -26,11 +27,19 @@ std::vector<std::vector<Vec3>> ConvexParts(const PolyMesh& closedMesh) {
   std::vector<std::array<size_t, 3>> faces;
   for (const auto& t : closedMesh.triangles) faces.push_back({t[0], t[1], t[2]});
   PMP::repair_polygon_soup(points, faces);
-  PMP::orient_polygon_soup(points, faces);
+  // A mesh pinched at a vertex or an edge (two parts touching) has to have points duplicated to
+  // become a polyhedron, and a Nef polyhedron of that self-touching surface is ill-formed (CGAL
+  // crashes building it; openscad refuses such a mesh too).
+  if (!PMP::orient_polygon_soup(points, faces))
+    throw std::runtime_error("the mesh is not a manifold (it pinches at a vertex or an edge)");
   Polyhedron poly;
   PMP::polygon_soup_to_polygon_mesh(points, faces, poly);
   if (poly.empty()) return {};
   if (!poly.is_closed()) throw std::runtime_error("the mesh is not closed");
+  // Parts touching along an edge or a face make a combinatorially closed surface that meets
+  // itself, which the Nef construction does not survive either.
+  if (PMP::does_self_intersect(poly))
+    throw std::runtime_error("the mesh is not a manifold (it meets itself)");
   PMP::orient_to_bound_a_volume(poly);
 
   Nef nef(poly);

@@ -16,7 +16,8 @@ namespace csgrt {
 bool ConvexDecompositionAvailable();
 
 // Each convex part of the closed mesh's solid by its vertices (the part is their hull). Throws
-// std::runtime_error when the mesh does not bound a volume or the build has no decomposition.
+// std::runtime_error when the mesh does not bound a volume, pinches at a vertex or an edge, or
+// the build has no decomposition.
 std::vector<std::vector<Vec3>> ConvexParts(const PolyMesh& closedMesh);
 
 }  // namespace csgrt

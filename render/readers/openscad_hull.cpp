@@ -67,14 +67,18 @@ std::shared_ptr<const Primitive> Reextruded(const Primitive& p, const Profile2D&
       re.mirrored() ? profile.Transformed(flip, Vec2::Zero()) : profile, re.angle());
 }
 
-// Whether the extrusions' own tessellation takes the profile: one ellipse, or one polygon whose
-// paths neither cross nor touch.
-bool TessellatedAsIs(const Profile2D& profile) {
+// Whether the extrusions' own tessellation takes the profile as one manifold mesh: one ellipse,
+// or one polygon whose paths neither cross nor touch. Paths that only touch leave their rings in
+// *touching (their mesh pinches where they touch, which a convex decomposition does not take).
+bool TessellatedAsIs(const Profile2D& profile, ProfileRings* touching = nullptr) {
   if (profile.LeafCount() != 1) return false;
   if (profile.Element(0).kind == ProfileElement::kEllipse) return true;
   ProfileRings rings;
   std::string why;
-  return PolygonProfileRings(profile, &rings, &why);
+  if (!PolygonProfileRings(profile, &rings, &why)) return false;
+  if (!rings.touching) return true;
+  if (touching) *touching = std::move(rings);
+  return false;
 }
 
 // An extrusion whose profile its tessellation does not take (a 2-D boolean, a self-intersecting
@@ -94,18 +98,30 @@ std::vector<Part> ExtrusionParts(const Part& p) {
   }
   if (!profile || TessellatedAsIs(*profile)) return {p};
   std::vector<Part> out;
+  // A region whose rings touch (a hole meeting its outline at a point) as the convex pieces of
+  // its triangulation, which meet only along shared sides; otherwise the profile itself.
+  auto add = [&](const Profile2D& piece, double deviation) {
+    ProfileRings touching;
+    if (TessellatedAsIs(piece, &touching) || touching.rings.empty()) {
+      out.push_back({Reextruded(*p.primitive, piece), p.worldFromObject, p.origin, {}, deviation});
+      return;
+    }
+    for (std::vector<Vec2>& convex : ConvexPieces(touching))
+      out.push_back({Reextruded(*p.primitive, Profile2D::Polygon({std::move(convex)})),
+                     p.worldFromObject,
+                     p.origin,
+                     {},
+                     deviation});
+  };
   for (const Profile2D& operand : profile->UnionParts()) {
-    if (TessellatedAsIs(operand)) {
-      out.push_back({Reextruded(*p.primitive, operand), p.worldFromObject, p.origin, {}, 0});
+    ProfileRings touching;
+    if (TessellatedAsIs(operand, &touching) || !touching.rings.empty()) {
+      add(operand, 0);
       continue;
     }
     const ProfileRegion region = ProfileRegionParts(operand, kProfileEllipseSides);
     for (const auto& paths : region.parts)
-      out.push_back({Reextruded(*p.primitive, Profile2D::Polygon(paths)),
-                     p.worldFromObject,
-                     p.origin,
-                     {},
-                     region.deviation * sectionStretch});
+      add(Profile2D::Polygon(paths), region.deviation * sectionStretch);
   }
   return out;
 }
@@ -280,11 +296,142 @@ struct Operand {
   std::vector<Vec3> points;
 };
 
-// A part's convex operands: itself when convex, else (as openscad does) the convex parts of
-// CGAL's Nef decomposition of its mesh.
+// A linear_extrude of one polygon with a uniform scale, as convex parts (object space) whose union
+// is the solid within *deviation, without a 3-D decomposition (false for other extrusions).
+//
+// Without twist every cross-section is the profile scaled about the axis, so the extrusion of a
+// convex piece of the profile is the hull of its bottom and top (a frustum or a pyramid): the
+// profile's convex pieces give the solid exactly.
+//
+// With a twist the solid is cut into slabs between the sections at f = j / N (N as the
+// tessellation's slices), and a convex piece Q of the profile into the hull of its two sections
+// s_a R_a Q and s_b R_b Q. A point of that hull at height fraction lambda (section scale s) is
+// s (mu R_a q1 + (1 - mu) R_b q2) for q1, q2 in Q and mu = lambda s_a / s, which is
+// s (L q + mu (1 - mu) (R_a - R_b)(q1 - q2)) with q = mu q1 + (1 - mu) q2 in Q and L the linear
+// interpolation of the turns; |R_a - R_b| = 2 sin(dphi / 2), |L - R(phi_mu)| <= dphi^2 / 8 and
+// the turn at mu differs from the turn at lambda by |mu - lambda| dphi, |mu - lambda| s =
+// lambda (1 - lambda) |s_a - s_b|. So the hull lies within
+//   e(D) = s_max (sin(dphi / 2) D / 2 + qmax dphi^2 / 8) + qmax dsigma dphi / 4
+// of the true section point s R(phi_lambda) q (D the piece's diameter), and every true point is
+// within e(0) of the hull. The piece's bulge is first order in D: the region is cut into a core
+// eroded by a depth w, whose hulls stay inside the solid where e(D) <= s_min w, and a strip
+// within w of the boundary cut into cells of side `cell`, whose pieces are small.
+bool ExtrusionConvexParts(const LinearExtrude& le, std::vector<std::vector<Vec3>>* parts,
+                          double* deviation) {
+  if (le.scale().x() != le.scale().y()) return false;
+  ProfileRings rings;
+  std::string why;
+  if (!PolygonProfileRings(le.profile(), &rings, &why)) return false;
+  const double scale = le.scale().x(), height = le.height(), z0 = le.z0();
+  const double twist = le.twist() * kPi / 180;
+  // The section at fraction f: the profile scaled by sigma and turned by -twist f, at height z.
+  auto section = [&](const std::vector<Vec2>& piece, double f, std::vector<Vec3>* out) {
+    const double sigma = f == 1 ? scale : 1 + (scale - 1) * f;
+    const double z = f == 1 ? z0 + height : z0 + f * height;
+    if (sigma == 0) {
+      out->push_back(Vec3(0, 0, z));
+      return;
+    }
+    const double turn = -twist * f, sn = std::sin(turn), cs = std::cos(turn);
+    for (const Vec2& q : piece) {
+      const double x = sigma * q.x(), y = sigma * q.y();
+      out->push_back(Vec3(cs * x - sn * y, sn * x + cs * y, z));
+    }
+  };
+  double qmax = 0, vmax = 0;
+  for (const auto& r : rings.rings)
+    for (const Vec2& q : r) {
+      qmax = std::max(qmax, q.norm());
+      vmax = std::max(vmax, q.cwiseAbs().maxCoeff());
+    }
+  parts->clear();
+  if (twist == 0) {
+    for (const std::vector<Vec2>& piece : ConvexPieces(rings)) {
+      std::vector<Vec3> pts;
+      section(piece, 0, &pts);
+      section(piece, 1, &pts);
+      parts->push_back(std::move(pts));
+    }
+    // The top's points are one product from their true place (none without a scale).
+    *deviation = scale != 1 ? Gamma(1) * scale * vmax : 0;
+    return true;
+  }
+  const double step = 2 * kPi / (8 << kHullTessellationLevel);
+  const int slices = std::max({1, int(std::ceil(std::abs(twist) / step)),
+                               int(std::ceil(std::abs(scale - 1) / step))});
+  const double dphi = std::abs(twist) / slices, dsigma = std::abs(scale - 1) / slices;
+  Bounds2 b;
+  for (const auto& r : rings.rings)
+    for (const Vec2& q : r) b.Extend(q);
+  const double diameter = (b.hi - b.lo).norm();
+  auto bulge = [&](double smax, double d) {
+    return smax * (std::sin(0.5 * dphi) * d / 2 + qmax * dphi * dphi / 8) +
+           qmax * dsigma * dphi / 4;
+  };
+  // The core's depth: its hulls stay inside where the sections are at least min(1, scale) (the
+  // slabs by a point top leave at most their own small bulge).
+  const double sigmaFloor = std::max(std::min(1.0, scale), 0.25);
+  const double depth = bulge(std::max(1.0, scale), diameter) / sigmaFloor;
+  // Cells of the arc a step sweeps at the largest radius, grown while the parts are too many.
+  double cell = std::max(qmax * step, 1e-9 * diameter);
+  SlabPieces pieces;
+  for (;;) {
+    pieces = SplitForSlabs(rings.rings, depth, cell);
+    if ((pieces.core.size() + pieces.strip.size()) * size_t(slices) <= kMaxSumPieces) break;
+    if (cell > diameter) return false;
+    cell *= 1.25;
+  }
+  const double cellDiameter = cell * std::sqrt(2.0);
+  double worst = 0;
+  for (int j = 0; j < slices; ++j) {
+    const double fa = double(j) / slices, fb = double(j + 1) / slices;
+    const double sa = 1 + (scale - 1) * fa, sb = j + 1 == slices ? scale : 1 + (scale - 1) * fb;
+    const double smax = std::max(sa, sb), smin = std::min(sa, sb);
+    worst = std::max({worst, bulge(smax, cellDiameter),
+                      pieces.core.empty() ? 0.0 : bulge(smax, diameter) - smin * depth});
+    for (const auto* set : {&pieces.core, &pieces.strip})
+      for (const std::vector<Vec2>& piece : *set) {
+        std::vector<Vec3> pts;
+        section(piece, fa, &pts);
+        section(piece, fb, &pts);
+        parts->push_back(std::move(pts));
+      }
+  }
+  // The sections' points: a scale and a turn from their true places; the pieces' own rounding.
+  *deviation = worst + Gamma(8) * std::max(1.0, scale) * qmax +
+               std::max(1.0, scale) * pieces.rounding;
+  return true;
+}
+
+// A part's convex operands: itself when convex, a linear_extrude of a polygon as its convex parts
+// (ExtrusionConvexParts), else (as openscad does) the convex parts of CGAL's Nef decomposition of
+// its mesh.
 std::vector<Operand> OperandsOf(const Part& p, bool faceted, SceneBuilder& builder) {
-  PolyMesh mesh = MeshOf(p, faceted, "minkowski", builder);
   std::vector<Operand> out;
+  if (const auto* le = dynamic_cast<const LinearExtrude*>(p.primitive.get()); le && !faceted) {
+    std::vector<std::vector<Vec3>> parts;
+    double deviation = 0;
+    bool split = false;
+    try {
+      split = ExtrusionConvexParts(*le, &parts, &deviation);
+    } catch (const std::invalid_argument&) {
+      split = false;  // the mesh and its decomposition below
+    }
+    if (split) {
+      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(p.worldFromObject.Matrix().topLeftCorner<3, 3>());
+      deviation = (deviation + p.extraDeviation) * svd.singularValues()(0);
+      if (deviation > 0)
+        builder.Warn(p.origin, "minkowski(): the linear_extrude is summed as " +
+                                   std::to_string(parts.size()) + " convex parts (deviation " +
+                                   Number(deviation) + ")");
+      for (std::vector<Vec3>& pts : parts) {
+        for (Vec3& v : pts) v = p.worldFromObject.Point(v);
+        out.push_back({ShapeOf(p, pts), std::move(pts)});
+      }
+      return out;
+    }
+  }
+  PolyMesh mesh = MeshOf(p, faceted, "minkowski", builder);
   if (mesh.vertices.empty()) {
     out.push_back({ShapeOf(p, {}), {}});
     return out;

@@ -66,12 +66,11 @@ TEST(ProfileRings, OrientsByNestingAndTriangulatesTheRegion) {
     EXPECT_TRUE(FrameWithIsland().Contains((a + b + c) / 3));
   }
   EXPECT_NEAR(capArea, kFrameArea, 1e-12);
-  // Crossing and touching paths are refused with the reason.
+  EXPECT_FALSE(r.touching);
+  // Crossing paths are refused with the reason (touching ones: extrude_touching_collapse_test).
   EXPECT_FALSE(PolygonProfileRings(Profile2D::Polygon({{{0, 0}, {4, 0}, {4, 4}, {2, -1}, {0, 3}}}),
                                    &r, &why));
   EXPECT_NE(why.find("cross"), std::string::npos) << why;
-  EXPECT_FALSE(PolygonProfileRings(
-      Profile2D::Polygon({{{0, 0}, {2, 0}, {2, 2}, {0, 2}}, {{2, 1}, {3, 0}, {3, 2}}}), &r, &why));
   EXPECT_FALSE(PolygonProfileRings(Profile2D::Union({Profile2D::Rectangle(Vec2(0, 0), Vec2(2, 2)),
                                                      Profile2D::Rectangle(Vec2(1, 1), Vec2(3, 3))}),
                                    &r, &why));
@@ -176,10 +175,7 @@ TEST(LinearExtrudeTessellation, TwistedAndScaledSlicesConvergeWithinTheDeviation
   EXPECT_TRUE(ClosedAndOriented(t.mesh));
   EXPECT_LE(WorstSampledDistance(ellipse, t.mesh), t.deviation);
   EXPECT_NEAR(Volume(t.mesh), kPi * 1.5 * 0.7 * 2, 8 * t.deviation * 2 * kPi * 1.5);
-  // A top collapsed to a segment is refused.
-  EXPECT_THROW(Tessellate(LinearExtrude(Profile2D::Polygon({Star()}), 1, false, Vec2(0, 1)), 1,
-                          TessellationSide::kOnSurface, kClip),
-               std::invalid_argument);
+  // A top collapsed to a segment: extrude_touching_collapse_test.
 }
 
 TEST(RotateExtrudeTessellation, NonConvexProfilesWithHoles) {

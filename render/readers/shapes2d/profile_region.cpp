@@ -3,6 +3,8 @@
 #include <Eigen/SVD>
 #include <polyclipping/clipper.hpp>
 
+#include "primitives/profile/profile_rings.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -186,6 +188,82 @@ ProfileRegion ProfileRegionParts(const Profile2D& profile, int ellipseSides) {
     }
   }
   throw std::invalid_argument("no bound found for the deviation of the region's polygons");
+}
+
+namespace {
+
+// The convex pieces of Clipper's strictly simple result: each outline with its holes triangulated.
+void AppendConvexPieces(const cl::Paths& paths, const Grid& g,
+                        std::vector<std::vector<Vec2>>* out) {
+  cl::Clipper c;
+  c.StrictlySimple(true);
+  c.AddPaths(paths, cl::ptSubject, true);
+  cl::PolyTree tree;
+  c.Execute(cl::ctUnion, tree, cl::pftNonZero, cl::pftNonZero);
+  for (const cl::PolyNode* n = tree.GetFirst(); n; n = n->GetNext()) {
+    if (n->IsHole()) continue;
+    std::vector<std::vector<Vec2>> rings;
+    auto add = [&](const cl::Path& path) {
+      std::vector<Vec2> ring;
+      for (const cl::IntPoint& ip : path) ring.push_back(g.Back(ip));
+      if (ring.size() >= 3) rings.push_back(std::move(ring));
+    };
+    add(n->Contour);
+    if (rings.empty()) continue;
+    for (const cl::PolyNode* h : n->Childs) add(h->Contour);
+    ProfileRings triangulated;
+    std::string why;
+    if (!TriangulateRings(rings, &triangulated, &why, true))
+      throw std::invalid_argument("a piece of the region: " + why);
+    for (std::vector<Vec2>& piece : ConvexPieces(triangulated))
+      if (piece.size() >= 3) out->push_back(std::move(piece));
+  }
+}
+
+}  // namespace
+
+SlabPieces SplitForSlabs(const std::vector<std::vector<Vec2>>& rings, double depth, double cell) {
+  Bounds2 b;
+  for (const auto& r : rings)
+    for (const Vec2& v : r) b.Extend(v);
+  SlabPieces out;
+  if (b.Empty()) return out;
+  const double reach = std::max(b.lo.cwiseAbs().maxCoeff(), b.hi.cwiseAbs().maxCoeff());
+  int exponent = 0;
+  std::frexp(std::max(reach, 1e-300), &exponent);
+  Grid g{std::ldexp(1.0, kGridBits - exponent)};
+  cl::Paths paths;
+  for (const auto& r : rings) {
+    cl::Path p;
+    for (const Vec2& v : r) p.push_back(g.Point(v));
+    paths.push_back(std::move(p));
+  }
+  const cl::Paths region = Execute(g, cl::ctUnion, paths, {}, cl::pftEvenOdd);
+  // Miter joins at the reflex corners stay farther than depth from them (a square cut beyond
+  // the limit too): the core is inside the eroded region.
+  cl::ClipperOffset offset;
+  offset.AddPaths(region, cl::jtMiter, cl::etClosedPolygon);
+  cl::Paths core;
+  offset.Execute(core, -depth * g.scale);
+  const cl::Paths strip =
+      core.empty() ? region : Execute(g, cl::ctDifference, region, core, cl::pftNonZero);
+  AppendConvexPieces(core, g, &out.core);
+  const int nx = std::max(1, int(std::ceil((b.hi.x() - b.lo.x()) / cell)));
+  const int ny = std::max(1, int(std::ceil((b.hi.y() - b.lo.y()) / cell)));
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const Vec2 lo = b.lo + cell * Vec2(i, j);
+      const Vec2 hi = i + 1 == nx && j + 1 == ny ? b.hi : lo + Vec2(cell, cell);
+      const cl::Path square = {g.Point(lo), g.Point(Vec2(hi.x(), lo.y())), g.Point(hi),
+                               g.Point(Vec2(lo.x(), hi.y()))};
+      const cl::Paths piece = Execute(g, cl::ctIntersection, strip, {square}, cl::pftNonZero);
+      if (!piece.empty()) AppendConvexPieces(piece, g, &out.strip);
+    }
+  // Each operation rounds the points it makes by at most sqrt(2) / 2 units and Clipper may move
+  // an intersection by one more: as in ProfileRegionParts, two units per operation in a chain
+  // (region, core or strip, cell, the pieces' union).
+  out.rounding = 2 * 5 / g.scale;
+  return out;
 }
 
 }  // namespace csgrt

@@ -28,4 +28,16 @@ struct ProfileRegion {
 // coordinate is not finite or no bound is found.
 ProfileRegion ProfileRegionParts(const Profile2D& profile, int ellipseSides);
 
+// A polygon region (rings that do not cross, filled by the even-odd rule) cut into convex pieces
+// for slab hulls of a twisted extrusion: the core (the region eroded by `depth`: every core point
+// is at least that far from the boundary) and the strip (the rest) cut by a square grid of side
+// `cell` (so every strip piece fits in a cell). Clipper on a 2^40 grid; `rounding` bounds how far
+// a piece's vertex may lie from where exact arithmetic puts it (outside the region at most that).
+// Throws std::invalid_argument when a piece cannot be triangulated.
+struct SlabPieces {
+  std::vector<std::vector<Vec2>> core, strip;
+  double rounding = 0;
+};
+SlabPieces SplitForSlabs(const std::vector<std::vector<Vec2>>& rings, double depth, double cell);
+
 }  // namespace csgrt
