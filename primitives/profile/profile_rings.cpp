@@ -152,11 +152,10 @@ bool SplitAtTouchingPoints(std::vector<std::vector<Vec2>>& rings) {
   }
   // (The junction vertices stay even where a ring goes straight on: another ring's walls meet
   // them.)
-  rings.erase(std::remove_if(rings.begin(), rings.end(),
-                             [](const std::vector<Vec2>& r) {
-                               return r.size() < 3 || SignedArea(r) == 0;
-                             }),
-              rings.end());
+  rings.erase(
+      std::remove_if(rings.begin(), rings.end(),
+                     [](const std::vector<Vec2>& r) { return r.size() < 3 || SignedArea(r) == 0; }),
+      rings.end());
   if (rings.empty()) return false;
   // Now any two edges may share an endpoint and nothing else.
   std::vector<Edge> edges;
@@ -185,8 +184,7 @@ bool SplitAtTouchingPoints(std::vector<std::vector<Vec2>>& rings) {
 // Whether ring `inner` lies inside ring `outer`, the two meeting at most at shared vertices:
 // decided by its vertices off `outer` (all must agree, else the rings cross at a shared vertex),
 // or by an edge's midpoint when every vertex is on `outer`. False in *consistent on a crossing.
-bool RingInside(const std::vector<Vec2>& inner, const std::vector<Vec2>& outer,
-                bool* consistent) {
+bool RingInside(const std::vector<Vec2>& inner, const std::vector<Vec2>& outer, bool* consistent) {
   int votes = 0, total = 0;
   for (const Vec2& v : inner) {
     if (std::find(outer.begin(), outer.end(), v) != outer.end()) continue;
@@ -225,8 +223,7 @@ bool MeetsDiagonal(const Vec2& a, const Vec2& c, const Vec2& u, const Vec2& v) {
 // With `pinched` (the ring passes through a point more than once: holes touching their outline
 // or each other) an ear must also have no edge reach into it across its diagonal, since the
 // edges at another pass through a corner are not seen by the vertex test.
-bool EarClip(std::vector<CapVertex> ring, std::vector<std::array<uint32_t, 3>>& out,
-             bool pinched) {
+bool EarClip(std::vector<CapVertex> ring, std::vector<std::array<uint32_t, 3>>& out, bool pinched) {
   auto areaOf = [](const std::vector<CapVertex>& r) {
     double a = 0;
     for (size_t i = 0; i < r.size(); ++i)

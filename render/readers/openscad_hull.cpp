@@ -357,8 +357,8 @@ bool ExtrusionConvexParts(const LinearExtrude& le, std::vector<std::vector<Vec3>
     return true;
   }
   const double step = 2 * kPi / (8 << kHullTessellationLevel);
-  const int slices = std::max({1, int(std::ceil(std::abs(twist) / step)),
-                               int(std::ceil(std::abs(scale - 1) / step))});
+  const int slices = std::max(
+      {1, int(std::ceil(std::abs(twist) / step)), int(std::ceil(std::abs(scale - 1) / step))});
   const double dphi = std::abs(twist) / slices, dsigma = std::abs(scale - 1) / slices;
   Bounds2 b;
   for (const auto& r : rings.rings)
@@ -398,8 +398,8 @@ bool ExtrusionConvexParts(const LinearExtrude& le, std::vector<std::vector<Vec3>
       }
   }
   // The sections' points: a scale and a turn from their true places; the pieces' own rounding.
-  *deviation = worst + Gamma(8) * std::max(1.0, scale) * qmax +
-               std::max(1.0, scale) * pieces.rounding;
+  *deviation =
+      worst + Gamma(8) * std::max(1.0, scale) * qmax + std::max(1.0, scale) * pieces.rounding;
   return true;
 }
 

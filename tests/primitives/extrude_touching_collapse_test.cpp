@@ -50,27 +50,28 @@ struct TouchingCase {
 std::vector<TouchingCase> TouchingCases() {
   return {
       // A triangular hole whose apex touches the bottom edge inside it (openscad's example).
-      {"notch", Profile2D::Polygon({{{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {{5, 0}, {7, 4}, {3, 4}}}),
+      {"notch",
+       Profile2D::Polygon({{{0, 0}, {10, 0}, {10, 10}, {0, 10}}, {{5, 0}, {7, 4}, {3, 4}}}),
        100 - 8},
       // A hole sharing a corner with its outline.
-      {"corner hole", Profile2D::Polygon({{{0, 0}, {6, 0}, {6, 6}, {0, 6}}, {{0, 0}, {2, 1}, {1, 2}}}),
-       36 - 1.5},
+      {"corner hole",
+       Profile2D::Polygon({{{0, 0}, {6, 0}, {6, 6}, {0, 6}}, {{0, 0}, {2, 1}, {1, 2}}}), 36 - 1.5},
       // A hole touching the outline's side at its rightmost vertex (spliced in there).
-      {"right notch", Profile2D::Polygon({{{0, 0}, {6, 0}, {6, 6}, {0, 6}}, {{6, 3}, {3, 4}, {3, 2}}}),
-       36 - 3},
+      {"right notch",
+       Profile2D::Polygon({{{0, 0}, {6, 0}, {6, 6}, {0, 6}}, {{6, 3}, {3, 4}, {3, 2}}}), 36 - 3},
       // Two squares touching at a corner, and a triangle touching a square's side from outside.
-      {"two squares", Profile2D::Polygon({{{0, 0}, {2, 0}, {2, 2}, {0, 2}}, {{2, 2}, {4, 2}, {4, 4}, {2, 4}}}),
-       8},
+      {"two squares",
+       Profile2D::Polygon({{{0, 0}, {2, 0}, {2, 2}, {0, 2}}, {{2, 2}, {4, 2}, {4, 4}, {2, 4}}}), 8},
       {"attached triangle",
        Profile2D::Polygon({{{0, 0}, {2, 0}, {2, 2}, {0, 2}}, {{2, 1}, {3, 0}, {3, 2}}}), 4 + 1},
       // One path through (2, 2) twice: a bow tie of two triangles meeting at a point.
       {"bow tie", Profile2D::Polygon({{{0, 0}, {2, 2}, {4, 0}, {4, 4}, {2, 2}, {0, 4}}}), 8},
       // Two holes touching each other and the outline.
       {"two holes",
-       Profile2D::Polygon({{{0, 0}, {8, 0}, {8, 8}, {0, 8}},
-                           {{4, 0}, {6, 3}, {4, 4}},
-                           {{4, 4}, {2, 5}, {3, 2}}}),
-       64 - 0.5 * std::abs(Twice({4, 0}, {6, 3}, {4, 4})) - 0.5 * std::abs(Twice({4, 4}, {2, 5}, {3, 2}))},
+       Profile2D::Polygon(
+           {{{0, 0}, {8, 0}, {8, 8}, {0, 8}}, {{4, 0}, {6, 3}, {4, 4}}, {{4, 4}, {2, 5}, {3, 2}}}),
+       64 - 0.5 * std::abs(Twice({4, 0}, {6, 3}, {4, 4})) -
+           0.5 * std::abs(Twice({4, 4}, {2, 5}, {3, 2}))},
   };
 }
 
@@ -181,15 +182,16 @@ TEST(LinearExtrudeTessellation, ACollapsedTopClosesTheWalls) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(0, 1);
     for (const auto& tri : t.mesh.triangles) {
-      const Vec3 a = t.mesh.vertices[tri[0]], b = t.mesh.vertices[tri[1]], d = t.mesh.vertices[tri[2]];
+      const Vec3 a = t.mesh.vertices[tri[0]], b = t.mesh.vertices[tri[1]],
+                 d = t.mesh.vertices[tri[2]];
       double s = u(rng), r = u(rng);
       if (s + r > 1) s = 1 - s, r = 1 - r;
       const Vec3 x = a + s * (b - a) + r * (d - a);
       // Each line's nearest surface point bounds the distance: the best of a few lines.
       double best = SurfaceDistanceAlong(c.solid, x, (b - a).cross(d - a));
-      for (const Vec3& n : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(1, 1, 0),
-                            Vec3(1, -1, 0), Vec3(1, 0, 1), Vec3(0, 1, 1), Vec3(1, 0, -1),
-                            Vec3(0, 1, -1)})
+      for (const Vec3& n :
+           {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(1, 1, 0), Vec3(1, -1, 0),
+            Vec3(1, 0, 1), Vec3(0, 1, 1), Vec3(1, 0, -1), Vec3(0, 1, -1)})
         best = std::min(best, SurfaceDistanceAlong(c.solid, x, n));
       EXPECT_LE(best, t.deviation + 1e-9) << ToString(x);
     }

@@ -12,6 +12,7 @@
 
 #include "csg/reference/convex_decomposition.h"
 #include "csg/tree.h"
+#include "primitives/profile/profile2d.h"  // Vec2, which openscad_exact_rays.h uses
 #include "render/openscad_exact_rays.h"
 #include "render/openscad_test_helpers.h"
 
@@ -45,6 +46,19 @@ double StatedDeviation(const Scene& scene) {
     if (at != std::string::npos) d = std::max(d, std::stod(w.message.substr(at + 11)));
   }
   return d;
+}
+
+// The minimum over lambda in [0, 1] of a convex function (ternary search).
+double MinOverLambda(const std::function<double(double)>& f) {
+  double a = 0, b = 1;
+  for (int k = 0; k < 100; ++k) {
+    const double m1 = a + (b - a) / 3, m2 = b - (b - a) / 3;
+    if (f(m1) < f(m2))
+      b = m2;
+    else
+      a = m1;
+  }
+  return std::min({f(0.5 * (a + b)), f(0), f(1)});
 }
 
 // csgrt's solid against a function F of the point that is at most `tolerance` wherever the true
@@ -106,10 +120,7 @@ TEST(OpenScadHullGaps, MinkowskiOfAHoleTouchingItsOutline) {
     const double dz = std::max({0.0, -p.z(), p.z() - 2});
     return std::hypot(RegionDistance(kNotch, Vec2(p.x(), p.y())), dz) <= 0.5;
   };
-  ExpectExactAlongRays(model, inside, Vec3(-0.6, -0.6, -0.6), Vec3(10.6, 10.6, 2.6), 1e-6, 120,
-                       3);
-  // Around the touching point, where the notch narrows below the sphere's width.
-  ExpectExactAlongRays(model, inside, Vec3(3, -0.6, -0.6), Vec3(7, 3, 2.6), 1e-6, 120, 4);
+  ExpectExactAlongRays(model, inside, Vec3(-0.6, -0.6, -0.6), Vec3(10.6, 10.6, 2.6), 1e-6, 240, 3);
   // openscad's own mesh of this region pinches where the hole touches (openscad: "The given mesh
   // is not closed"); the faceted mode refuses it too, with the reason, rather than crash CGAL.
   try {
@@ -121,27 +132,25 @@ TEST(OpenScadHullGaps, MinkowskiOfAHoleTouchingItsOutline) {
 }
 
 TEST(OpenScadHullGaps, HullOfAHoleTouchingItsOutline) {
-  const std::string model = std::string("hull() { ") + kNotchCsg +
-                            " multmatrix([[1, 0, 0, 5], [0, 1, 0, -3], [0, 0, 1, 1], [0, 0, 0, 1]]) "
-                            "{ sphere(r = 1); } }";
-  // The hull of the box [0, 10]^2 x [0, 2] and the ball: (the notch changes nothing).
-  auto inside = [](const Vec3& p) {
-    // Its cross-section at each height is a 2-D hull; the solid is the union over lambda of
-    // lambda box + (1 - lambda) ball, a convex function's sublevel set in lambda.
+  const std::string model =
+      std::string("hull() { ") + kNotchCsg +
+      " multmatrix([[1, 0, 0, 5], [0, 1, 0, -3], [0, 0, 1, 1], [0, 0, 0, 1]]) "
+      "{ sphere(r = 1); } }";
+  // The hull of the box [0, 10]^2 x [0, 2] and the ball B(c, 1) (the notch changes nothing): the
+  // union over lambda of lambda box + (1 - lambda) ball, so p is in it iff the distance from
+  // p - (1 - lambda) c to lambda box is at most 1 - lambda for some lambda (convex in lambda).
+  auto F = [](const Vec3& p) {
     auto f = [&](double lambda) {
       const Vec3 c(5, -3, 1), q = p - (1 - lambda) * c;
       const Vec3 lo = lambda * Vec3(0, 0, 0), hi = lambda * Vec3(10, 10, 2);
       const Vec3 d = (lo - q).cwiseMax(q - hi).cwiseMax(Vec3::Zero());
       return d.norm() - (1 - lambda);
     };
-    double a = 0, b = 1;
-    for (int k = 0; k < 100; ++k) {
-      const double m1 = a + (b - a) / 3, m2 = b - (b - a) / 3;
-      (f(m1) < f(m2) ? b : a) = f(m1) < f(m2) ? m2 : m1;
-    }
-    return std::min({f(a), f(0), f(1)}) <= 0;
+    return MinOverLambda(f);
   };
-  ExpectExactAlongRays(model, inside, Vec3(-0.5, -4.5, -0.5), Vec3(10.5, 10.5, 2.5), 1e-6, 80, 5);
+  const Scene scene = Csg(model);
+  EXPECT_EQ(StatedDeviation(scene), 0);
+  ExpectWithinOfTheDefinition(scene, F, Vec3(-0.5, -4.5, -0.5), Vec3(10.5, 10.5, 2.5), 1e-7, 150);
 }
 
 // The wedge linear_extrude(height = 5, scale = [0, 1]) square(4, center = true): x within
@@ -171,19 +180,11 @@ TEST(OpenScadHullGaps, HullOfATopCollapsedToASegment) {
       const double toWedge = lambda > 0 ? lambda * WedgeDistance(q / lambda) : q.norm();
       return toWedge - (1 - lambda);
     };
-    double a = 0, b = 1;
-    for (int k = 0; k < 100; ++k) {
-      const double m1 = a + (b - a) / 3, m2 = b - (b - a) / 3;
-      if (f(m1) < f(m2))
-        b = m2;
-      else
-        a = m1;
-    }
-    return std::min({f(0.5 * (a + b)), f(0), f(1)});
+    return MinOverLambda(f);
   };
   ExpectWithinOfTheDefinition(scene, F, Vec3(-2.5, -2.5, -1.5), Vec3(9.5, 2.5, 5.5),
                               deviation + 1e-9, 150);
-  // A point top (scale 0) turned, the same way: a pyramid's hull with the ball.
+  // A point top (scale 0), turned: hulled through its tessellation too.
   const Scene pyramid = Csg(
       "hull() { linear_extrude(height = 5, center = false, scale = 0, twist = 90) { "
       "square(size = [4, 4], center = true); } multmatrix([[1, 0, 0, 8], [0, 1, 0, 0], [0, 0, 1, "
@@ -216,7 +217,7 @@ TEST(OpenScadHullGaps, MinkowskiOfATwistedNonConvexProfileIsFast) {
     }
     return best - 0.5;
   };
-  ExpectWithinOfTheDefinition(scene, F, Vec3(-5, -1, -0.6), Vec3(5, 6, 5.6),
+  ExpectWithinOfTheDefinition(scene, F, Vec3(-1, -5, -0.6), Vec3(6.2, 4.6, 5.6),
                               deviation + overestimate, 60);
 }
 
