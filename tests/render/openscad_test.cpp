@@ -496,16 +496,16 @@ TEST_F(WithOpenScad, ScadErrorsAreReported) {
         << e.what();
   }
   // A node csgrt refuses survives the conversion and is named, with the .csg's line.
-  std::ofstream(Path("sum.scad"))
-      << "cube(1);\nminkowski() { linear_extrude(1, scale = [0, 1]) square(2); sphere(1); }\n";
+  std::ofstream(Path("sum.scad")) << "cube(1);\nminkowski() { linear_extrude(1, scale = [0, 1]) "
+                                     "polygon([[0, 0], [4, 0], [4, 4], "
+                                     "[2, 1.5], [0, 4]]); sphere(1); }\n";
   try {
     LoadOpenScadScadFile(Path("sum.scad"));
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), Path("sum.scad") + " (as .csg)");
-    EXPECT_NE(e.message().find("minkowski() of this linear_extrude is not available"),
-              std::string::npos)
-        << e.what();
+    // (a notched profile's top collapsed to a segment pinches: no convex decomposition)
+    EXPECT_NE(e.message().find("linear_extrude is not available"), std::string::npos) << e.what();
   }
 }
 
