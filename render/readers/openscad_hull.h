@@ -15,10 +15,16 @@
 // (minkowski: of the pairwise vertex sums), which is what openscad does, so the result is
 // openscad's polyhedron.
 //
-// minkowski(): a non-convex operand is split into convex parts as openscad splits it (CGAL's Nef
-// convex_decomposition_3, csg/reference/convex_decomposition.h; a located error in a build
-// without the CGAL reference), and the sum is the union of the sums of every combination of
-// convex parts, each exact where its parts are convex primitives.
+// A polygon whose paths touch enters as the convex pieces of its region (they meet only along
+// sides, so no part's mesh pinches).
+//
+// minkowski(): a uniformly scaled polygon linear_extrude is split into convex parts from its
+// profile (the convex pieces' frustums, exact; with a twist, slab hulls with a proven deviation:
+// openscad_hull.cpp ExtrusionConvexParts); another non-convex operand into convex parts as
+// openscad splits it (CGAL's Nef convex_decomposition_3, csg/reference/convex_decomposition.h; a
+// located error in a build without the CGAL reference, or for a mesh that pinches), and the sum
+// is the union of the sums of every combination of convex parts, each exact where its parts are
+// convex primitives.
 #pragma once
 
 #include <vector>
