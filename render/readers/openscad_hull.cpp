@@ -301,7 +301,8 @@ struct Operand {
 //
 // Without twist every cross-section is the profile scaled about the axis, so the extrusion of a
 // convex piece of the profile is the hull of its bottom and top (a frustum or a pyramid): the
-// profile's convex pieces give the solid exactly.
+// profile's convex pieces give the solid exactly (used only in a build without the CGAL
+// decomposition).
 //
 // With a twist the solid is cut into slabs between the sections at f = j / N (N as the
 // tessellation's slices), and a convex piece Q of the profile into the hull of its two sections
@@ -345,6 +346,10 @@ bool ExtrusionConvexParts(const LinearExtrude& le, std::vector<std::vector<Vec3>
       vmax = std::max(vmax, q.cwiseAbs().maxCoeff());
     }
   parts->clear();
+  // Without twist CGAL's decomposition, where the build has it, gives fewer and more compact
+  // parts than the cap's pieces (faster to trace: a 48-gon hole's prism ⊕ a sphere takes half
+  // the time); the pieces serve a build without it.
+  if (twist == 0 && ConvexDecompositionAvailable()) return false;
   if (twist == 0) {
     for (const std::vector<Vec2>& piece : ConvexPieces(rings)) {
       std::vector<Vec3> pts;
