@@ -39,6 +39,8 @@ if(TARGET csgrt_render)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(CSGRT_TEST_TEXT REQUIRED IMPORTED_TARGET freetype2 polyclipping)
   target_link_libraries(csgrt_render_tests PRIVATE PkgConfig::CSGRT_TEST_TEXT)
+  # The image's bytes on every SIMD target (byte_encoding_test.cpp).
+  target_link_libraries(csgrt_render_tests PRIVATE PkgConfig::CSGRT_HWY_TEST)
   csgrt_test_dir(golden csgrt_render)
   # mpirun csgrt render (tests/mpi): labelled mpi, so the ThreadSanitizer lane (which runs the
   # render label) leaves MPI's uninstrumented libraries out.

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "render/image/byte_encoding.h"
 #include "render/image/image_module.h"
 #include "render/image/image_writer_process.h"
 
@@ -21,46 +22,6 @@ std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
-
-// The inverse of the sRGB transfer curve (encode: 12.92 v below 0.0031308, else
-// 1.055 v^(1/2.4) - 0.055).
-double SrgbDecode(double e) {
-  return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
-}
-
-// Linear value -> byte. sRGB goes through the 255 linear values where the rounded byte steps
-// (the inverse curve at (k + 0.5) / 255): the byte is the number of steps at or below v, the same
-// bytes as rounding encode(v) * 255, without a pow per channel. A table over [0, 1) in
-// kBuckets equal buckets gives the count at each bucket's start; at most a few steps lie inside
-// a bucket, so a short forward scan finishes it.
-class ByteEncoder {
- public:
-  explicit ByteEncoder(PixelEncoding enc) : srgb_(enc == PixelEncoding::kSrgb) {
-    if (!srgb_) return;
-    for (int k = 0; k < 255; ++k) steps_[k] = SrgbDecode((k + 0.5) / 255);
-    steps_[255] = 2;  // a sentinel above every v < 1 the scan can meet
-    int k = 0;
-    for (int b = 0; b < kBuckets; ++b) {
-      const double start = static_cast<double>(b) / kBuckets;
-      while (steps_[k] <= start) ++k;
-      bucketStart_[b] = static_cast<uint8_t>(k);
-    }
-  }
-  uint8_t operator()(double v) const {
-    if (!(v > 0)) return 0;  // also NaN
-    if (v >= 1) return 255;
-    if (!srgb_) return static_cast<uint8_t>(std::lround(v * 255));
-    int k = bucketStart_[static_cast<int>(v * kBuckets)];
-    while (steps_[k] <= v) ++k;
-    return static_cast<uint8_t>(k);
-  }
-
- private:
-  static constexpr int kBuckets = 4096;
-  bool srgb_;
-  double steps_[256] = {};
-  uint8_t bucketStart_[kBuckets] = {};
-};
 
 }  // namespace
 
@@ -126,10 +87,11 @@ void Encode(ImageFormat format, const Image& img, PixelEncoding enc, EncodedImag
   } else {
     const size_t n = static_cast<size_t>(img.width) * img.height;
     e->bytes.resize(n * channels);
-    const ByteEncoder ToByte(enc);
-    for (size_t i = 0; i < n; ++i)
-      for (int c = 0; c < channels; ++c)
-        e->bytes[i * channels + c] = ToByte(img.pixels[i * img.channels + (widen ? 0 : c)]);
+    const ByteEncoder encoder(enc);
+    encoder.Encode(img.pixels.data(), img.pixels.size(), e->bytes.data());
+    if (widen)  // grey bytes at the front, spread to R = G = B from the back
+      for (size_t i = n; i-- > 0;)
+        e->bytes[3 * i] = e->bytes[3 * i + 1] = e->bytes[3 * i + 2] = e->bytes[i];
     rq.pixels = e->bytes.data();
     e->pixelBytes = e->bytes.size();
   }
