@@ -260,6 +260,7 @@ class CsgTree {
   Bvh surfaceBvh_;                  // over surfaces_ (item i is leaf surfaces_[i])
   int32_t root_ = -1;
   Bounds3 bounds_;
+  double boundsScale_ = 0;  // bounds_.Scale() when finite, else 0: the shadow windows' scale
   size_t depth_ = 0;
   CompileStats stats_;
   Options options_;

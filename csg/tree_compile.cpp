@@ -13,6 +13,7 @@ void TreeCompiler::Compile(const Node& root) {
   t.root_ = CompileOperand(Operand{&root, root.transform, root.material, kNoMaterial});
   t.bounds_ = t.root_ >= 0 ? t.nodes_[t.root_].bounds : Bounds3();
   for (uint32_t s : t.surfaces_) t.bounds_.Extend(t.leaves_[s].worldBounds);
+  t.boundsScale_ = t.bounds_.IsFinite() ? t.bounds_.Scale() : 0.0;
   t.stats_.leaves = t.leaves_.size() - t.surfaces_.size();
   t.stats_.surfaces = t.surfaces_.size();
   BuildSurfaceBvh();

@@ -31,8 +31,7 @@ int CsgTree::MediumAt(const Ray& r, uint32_t ownLeaf, EvalScratch& s) const {
       if (nodes_[c].height > kMaxRecursiveHeight) perChild = false;
   const size_t objects = perChild ? root.children.size() : 1;
 
-  const double scale =
-      std::max(bounds_.IsFinite() ? bounds_.Scale() : 0.0, r.o.cwiseAbs().maxCoeff());
+  const double scale = std::max(boundsScale_, r.o.cwiseAbs().maxCoeff());
   double h = kMediaWindowFraction * scale / r.d.norm();
   if (!(h > 0) || !std::isfinite(h)) h = kInf;
 

@@ -214,8 +214,7 @@ bool CsgTree::GroupFirstHit(const Ray& r, TRange range, Boundary* hit, EvalScrat
 double CsgTree::ShadowHalfWidth(const Ray& r) const {
   // A small fraction of the scene's size (or of the ray's origin distance, for a point far
   // outside the scene), in units of the ray's direction.
-  const double scale =
-      std::max(bounds_.IsFinite() ? bounds_.Scale() : 0.0, r.o.cwiseAbs().maxCoeff());
+  const double scale = std::max(boundsScale_, r.o.cwiseAbs().maxCoeff());
   const double h = kShadowWindowFraction * scale / r.d.norm();
   return h > 0 && std::isfinite(h) ? h : kInf;
 }
