@@ -2,6 +2,7 @@
 #include <utility>
 
 #include "csg/tree.h"
+#include "csg/tree_rules.h"
 
 // Span evaluation: the solid's full span list along a ray.
 
@@ -175,15 +176,7 @@ void CsgTree::Eval(int32_t node, const Ray& r, TRange range, SpanList& out, Eval
         Eval(n.children[i], r, range, l, s, depth + 1);
         if (!l.empty()) lists.push_back(&l);
       }
-      if (lists.size() == 1) {
-        out = *lists[0];
-      } else if (lists.size() == 2) {
-        Union(*lists[0], *lists[1], out);
-        ++s.counters.merges;
-      } else if (lists.size() > 2) {
-        UnionAll(lists.data(), lists.size(), out, s.Events());
-        s.counters.merges += lists.size() - 1;
-      }
+      UniteOperands(lists.data(), lists.size(), out, s);
       s.Pop(pushed);
       return;
     }

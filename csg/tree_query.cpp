@@ -323,15 +323,7 @@ CsgTree::ShadowVerdict CsgTree::UnionOccluded(int32_t node, const Ray& r, double
   SpanList& near = s.Push();
   ++pushed;
   near.clear();
-  if (lists.size() == 1) {
-    near = *lists[0];
-  } else if (lists.size() == 2) {
-    Union(*lists[0], *lists[1], near);
-    ++s.counters.merges;
-  } else if (lists.size() > 2) {
-    UnionAll(lists.data(), lists.size(), near, s.Events());
-    s.counters.merges += lists.size() - 1;
-  }
+  UniteOperands(lists.data(), lists.size(), near, s);
   bool decided = false;
   const size_t own = OwnByTag(near, ownLeaf, h, &decided);
   ShadowVerdict v = ShadowVerdict::kUndecided;

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "csg/base/span.h"
+#include "csg/tree.h"
 
 namespace csgrt {
 
@@ -70,6 +71,20 @@ inline bool OutsideAt(const SpanList& l, double t) {
   for (const Span& sp : l)
     if (sp.in.t <= t && t <= sp.out.t) return false;
   return true;
+}
+
+// out = the union of the n non-empty lists, as a union node merges its operands (one is
+// copied, two merged, more swept at once), counting the merges.
+inline void UniteOperands(const SpanList* const* lists, size_t n, SpanList& out, EvalScratch& s) {
+  if (n == 1) {
+    out = *lists[0];
+  } else if (n == 2) {
+    Union(*lists[0], *lists[1], out);
+    ++s.counters.merges;
+  } else if (n > 2) {
+    UnionAll(lists, n, out, s.Events());
+    s.counters.merges += n - 1;
+  }
 }
 
 }  // namespace csgrt

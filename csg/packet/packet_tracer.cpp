@@ -166,15 +166,7 @@ void PacketTracer::Eval(int32_t node, const Lanes& L, const Windows& w, uint32_t
         for (size_t c = 0; c < m; ++c)
           if (cand[c].second >> i & 1 && !(*ps.lists_[first + c])[i].empty())
             ptrs.push_back(&(*ps.lists_[first + c])[i]);
-        if (ptrs.size() == 1) {
-          out[i] = *ptrs[0];
-        } else if (ptrs.size() == 2) {
-          Union(*ptrs[0], *ptrs[1], out[i]);
-          ++s.counters.merges;
-        } else if (ptrs.size() > 2) {
-          UnionAll(ptrs.data(), ptrs.size(), out[i], s.Events());
-          s.counters.merges += ptrs.size() - 1;
-        }
+        UniteOperands(ptrs.data(), ptrs.size(), out[i], s);
       });
       ps.Pop(m);
       return;
@@ -590,15 +582,7 @@ uint32_t PacketTracer::UnionOccluded(int32_t node, const Lanes& L, const Windows
         ptrs.push_back(&(*ps.lists_[first + c])[i]);
     SpanList& l = near[i];
     l.clear();
-    if (ptrs.size() == 1) {
-      l = *ptrs[0];
-    } else if (ptrs.size() == 2) {
-      Union(*ptrs[0], *ptrs[1], l);
-      ++s.counters.merges;
-    } else if (ptrs.size() > 2) {
-      UnionAll(ptrs.data(), ptrs.size(), l, s.Events());
-      s.counters.merges += ptrs.size() - 1;
-    }
+    UniteOperands(ptrs.data(), ptrs.size(), l, s);
     bool decided = false;
     const size_t own = OwnByTag(l, ownLeaf[i], h[i], &decided);
     if (decided && BlockedExcept(l, own, h[i], nullptr))
