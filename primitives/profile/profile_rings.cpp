@@ -72,9 +72,8 @@ struct Edge {
   uint32_t ring, index;
 };
 
-// No two edges meet except consecutive edges of a ring at their shared vertex (and those do not
-// fold back onto each other). A sweep over the edges sorted by their smallest x.
-bool RingsAreSimpleAndApart(const std::vector<std::vector<Vec2>>& rings) {
+// The rings' edges sorted by their smallest x, for a sweep.
+std::vector<Edge> EdgesByLeftEnd(const std::vector<std::vector<Vec2>>& rings) {
   std::vector<Edge> edges;
   for (uint32_t r = 0; r < rings.size(); ++r)
     for (uint32_t i = 0; i < rings[r].size(); ++i)
@@ -82,6 +81,13 @@ bool RingsAreSimpleAndApart(const std::vector<std::vector<Vec2>>& rings) {
   std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
     return std::min(x.a.x(), x.b.x()) < std::min(y.a.x(), y.b.x());
   });
+  return edges;
+}
+
+// No two edges meet except consecutive edges of a ring at their shared vertex (and those do not
+// fold back onto each other). A sweep over the edges sorted by their smallest x.
+bool RingsAreSimpleAndApart(const std::vector<std::vector<Vec2>>& rings) {
+  const std::vector<Edge> edges = EdgesByLeftEnd(rings);
   for (size_t i = 0; i < edges.size(); ++i) {
     const Edge& e = edges[i];
     const double xmax = std::max(e.a.x(), e.b.x());
@@ -158,13 +164,7 @@ bool SplitAtTouchingPoints(std::vector<std::vector<Vec2>>& rings) {
       rings.end());
   if (rings.empty()) return false;
   // Now any two edges may share an endpoint and nothing else.
-  std::vector<Edge> edges;
-  for (uint32_t r = 0; r < rings.size(); ++r)
-    for (uint32_t i = 0; i < rings[r].size(); ++i)
-      edges.push_back({rings[r][i], rings[r][(i + 1) % rings[r].size()], r, i});
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
-    return std::min(x.a.x(), x.b.x()) < std::min(y.a.x(), y.b.x());
-  });
+  const std::vector<Edge> edges = EdgesByLeftEnd(rings);
   for (size_t i = 0; i < edges.size(); ++i) {
     const Edge& e = edges[i];
     const double xmax = std::max(e.a.x(), e.b.x());
