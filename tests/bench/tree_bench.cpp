@@ -1,13 +1,18 @@
-// The CSG tree on the whole-render benchmark's shapes: full Spans against FirstHit for primary
-// rays, and Occluded for the shadow rays of the hits, through a 1920x1080 pinhole camera (rays
-// sampled on a coarser grid so an iteration is short; the counters are per ray).
+// The CSG tree on the whole-render benchmark's shapes and on each operator alone: full Spans
+// against FirstHit for primary rays, and Occluded for the shadow rays of the hits, through a
+// 1920x1080 pinhole camera (rays sampled on a coarser grid so an iteration is short; the
+// counters are per ray); the same queries on packets of 16 rays (csg/packet) once per Highway
+// target this CPU runs.
 #include <benchmark/benchmark.h>
 
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
+#include "csg/packet/packet_tracer.h"
 #include "csg/tree.h"
+#include "hwy/highway.h"
 #include "primitives/box.h"
 #include "primitives/cone.h"
 #include "primitives/sphere.h"
@@ -48,6 +53,12 @@ NodePtr UnionOfSpheres(int n) {
   return MakeUnion(std::move(spheres));
 }
 
+// Each operator alone on two overlapping spheres (the union, the lens, the bitten ball).
+NodePtr TwoSpheres(NodeKind op) {
+  return MakeOperator(op, Nodes(Prim(std::make_shared<Sphere>(Vec3(-0.3, 0, 0), 1)),
+                                Prim(std::make_shared<Sphere>(Vec3(0.4, 0.1, 0), 0.8))));
+}
+
 struct View {
   Vec3 eye, forward, right, up;
   double halfW, halfH;
@@ -76,12 +87,13 @@ std::vector<Ray> PrimaryRays(const View& v) {
   return rays;
 }
 
+const Vec3 kLight(5, 8, 6);
+
 enum class Query { kSpans, kFirstHit, kFirstHitAndShadow };
 
 void RunTree(benchmark::State& state, NodePtr root, const Vec3& eye, Query q) {
   const CsgTree tree(*root);
   const std::vector<Ray> rays = PrimaryRays(MakeView(eye));
-  const Vec3 light(5, 8, 6);
   EvalScratch s;
   SpanList l;
   uint64_t hits = 0, blocked = 0;
@@ -97,7 +109,7 @@ void RunTree(benchmark::State& state, NodePtr root, const Vec3& eye, Query q) {
       ++hits;
       if (q == Query::kFirstHitAndShadow) {
         const Vec3 p = r.At(b.t);
-        blocked += tree.Occluded(Ray{p, light - p}, 1, b.leaf, s);
+        blocked += tree.Occluded(Ray{p, kLight - p}, 1, b.leaf, s);
       }
     }
   }
@@ -112,6 +124,70 @@ void RunTree(benchmark::State& state, NodePtr root, const Vec3& eye, Query q) {
 
 const Vec3 kCubeEye(3.4, 2.6, 4.0);
 
+// FirstHit and a shadow ray per hit, 16 rays at a time: BM_PacketTree/<shape>/<target>, items =
+// rays (primary and shadow), comparable with BM_Tree<shape>/2 and BM_Operator<op>/2.
+void RunPacketTree(benchmark::State& state, int64_t target, const NodePtr& root, const Vec3& eye) {
+  hwy::SetSupportedTargetsForTest(target);
+  const CsgTree tree(*root);
+  const PacketTracer packets(tree);
+  const std::vector<Ray> rays = PrimaryRays(MakeView(eye));
+  std::vector<simd::RayPacket> primary(rays.size() / kPacketLanes);
+  for (size_t i = 0; i < primary.size() * kPacketLanes; ++i)
+    primary[i / kPacketLanes].Add(rays[i], TRange{0, kInf});
+  EvalScratch s;
+  PacketScratch ps;
+  uint64_t hits = 0, blocked = 0;
+  for (auto _ : state) {
+    for (const simd::RayPacket& p : primary) {
+      Boundary b[kPacketLanes];
+      const uint32_t found = packets.FirstHit(p, (1u << p.count) - 1, b, s, ps);
+      simd::RayPacket shadows;
+      uint32_t own[kPacketLanes] = {};
+      for (size_t i = 0; i < p.count; ++i) {
+        const Vec3 q = found >> i & 1 ? p.RayAt(i).At(b[i].t) : p.RayAt(i).o;
+        own[i] = found >> i & 1 ? b[i].leaf : kNoLeaf;
+        shadows.Add(Ray{q, kLight - q}, TRange{0, 1});
+      }
+      hits += static_cast<uint64_t>(__builtin_popcount(found));
+      blocked += static_cast<uint64_t>(
+          __builtin_popcount(packets.Occluded(shadows, found, own, s, ps)));
+    }
+  }
+  state.SetLabel(simd::DispatchedTargetName());
+  hwy::SetSupportedTargetsForTest(0);
+  const double n = static_cast<double>(s.counters.rays);
+  state.SetItemsProcessed(static_cast<int64_t>(s.counters.rays));
+  state.counters["nodes/ray"] = s.counters.nodesVisited / n;
+  state.counters["prims/ray"] = s.counters.primitiveTests / n;
+  state.counters["hit%"] = 100.0 * hits / (state.iterations() * primary.size() * kPacketLanes);
+  benchmark::DoNotOptimize(blocked);
+}
+
+const bool kPacketTreeBenchmarks = [] {
+  struct Shape {
+    const char* name;
+    NodePtr (*make)();
+    Vec3 eye;
+  };
+  static const Shape shapes[] = {
+      {"classic", [] { return Classic(); }, Vec3(3.6, 2.8, 4.4)},
+      {"cube_minus_300", [] { return CubeMinusSpheres(300); }, kCubeEye},
+      {"union_10000", [] { return UnionOfSpheres(10000); }, 1.5 * kCubeEye},
+      {"union", [] { return TwoSpheres(NodeKind::kUnion); }, kCubeEye},
+      {"intersection", [] { return TwoSpheres(NodeKind::kIntersection); }, kCubeEye},
+      {"difference", [] { return TwoSpheres(NodeKind::kDifference); }, kCubeEye},
+  };
+  for (const Shape& shape : shapes)
+    for (int64_t target : hwy::SupportedAndGeneratedTargets())
+      benchmark::RegisterBenchmark(
+          ("BM_PacketTree/" + std::string(shape.name) + "/" + hwy::TargetName(target)).c_str(),
+          [&shape, target](benchmark::State& st) {
+            RunPacketTree(st, target, shape.make(), shape.eye);
+          })
+          ->Unit(benchmark::kMillisecond);
+  return true;
+}();
+
 void BM_TreeClassic(benchmark::State& s) {
   RunTree(s, Classic(), Vec3(3.6, 2.8, 4.4), static_cast<Query>(s.range(0)));
 }
@@ -124,11 +200,23 @@ void BM_TreeCubeMinus3000(benchmark::State& s) {
 void BM_TreeUnion10000(benchmark::State& s) {
   RunTree(s, UnionOfSpheres(10000), 1.5 * kCubeEye, static_cast<Query>(s.range(0)));
 }
+void BM_OperatorUnion(benchmark::State& s) {
+  RunTree(s, TwoSpheres(NodeKind::kUnion), kCubeEye, static_cast<Query>(s.range(0)));
+}
+void BM_OperatorIntersection(benchmark::State& s) {
+  RunTree(s, TwoSpheres(NodeKind::kIntersection), kCubeEye, static_cast<Query>(s.range(0)));
+}
+void BM_OperatorDifference(benchmark::State& s) {
+  RunTree(s, TwoSpheres(NodeKind::kDifference), kCubeEye, static_cast<Query>(s.range(0)));
+}
 // Arg: 0 full Spans, 1 FirstHit, 2 FirstHit and a shadow ray per hit.
 BENCHMARK(BM_TreeClassic)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TreeCubeMinus300)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TreeCubeMinus3000)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TreeUnion10000)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OperatorUnion)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OperatorIntersection)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OperatorDifference)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace csgrt
