@@ -322,7 +322,6 @@ CsgTree::ShadowVerdict CsgTree::UnionOccluded(int32_t node, const Ray& r, double
   }
   SpanList& near = s.Push();
   ++pushed;
-  near.clear();
   UniteOperands(lists.data(), lists.size(), near, s);
   bool decided = false;
   const size_t own = OwnByTag(near, ownLeaf, h, &decided);

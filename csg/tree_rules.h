@@ -76,7 +76,9 @@ inline bool OutsideAt(const SpanList& l, double t) {
 // out = the union of the n non-empty lists, as a union node merges its operands (one is
 // copied, two merged, more swept at once), counting the merges.
 inline void UniteOperands(const SpanList* const* lists, size_t n, SpanList& out, EvalScratch& s) {
-  if (n == 1) {
+  if (n == 0) {
+    out.clear();
+  } else if (n == 1) {
     out = *lists[0];
   } else if (n == 2) {
     Union(*lists[0], *lists[1], out);

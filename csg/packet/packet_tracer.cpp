@@ -581,7 +581,6 @@ uint32_t PacketTracer::UnionOccluded(int32_t node, const Lanes& L, const Windows
       if (nearOf[c] >> i & 1 && !(*ps.lists_[first + c])[i].empty())
         ptrs.push_back(&(*ps.lists_[first + c])[i]);
     SpanList& l = near[i];
-    l.clear();
     UniteOperands(ptrs.data(), ptrs.size(), l, s);
     bool decided = false;
     const size_t own = OwnByTag(l, ownLeaf[i], h[i], &decided);
