@@ -3,8 +3,10 @@
 #include <polyclipping/clipper.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -120,17 +122,54 @@ bool ProperlyCross(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2& b) {
   return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }
 
-bool SegmentBlocked(const Vec2& m, const Vec2& p, const std::vector<CapVertex>& ring) {
-  for (size_t i = 0, n = ring.size(); i < n; ++i) {
-    const Vec2 &a = ring[i].p, &b = ring[(i + 1) % n].p;
-    if (a == m || a == p || b == m || b == p) continue;
-    if (ProperlyCross(m, p, a, b)) return true;
+// A uniform grid of about one cell per item over a box: the cap triangulation's local queries
+// (edges near a bridge, reflex vertices near an ear) look at the few cells a box meets
+// instead of every item, which keeps a cap of many vertices near O(n log n).
+class CapGrid {
+ public:
+  CapGrid(const Bounds2& box, size_t items) : lo_(box.lo) {
+    side_ = static_cast<int>(std::clamp(std::ceil(std::sqrt(static_cast<double>(items))), 1.0,
+                                        static_cast<double>(kMaxSide)));
+    const Vec2 extent = box.hi - box.lo;
+    scaleX_ = extent.x() > 0 ? side_ / extent.x() : 0;
+    scaleY_ = extent.y() > 0 ? side_ / extent.y() : 0;
+    cells_.resize(static_cast<size_t>(side_) * side_);
   }
-  return false;
-}
+  // Files `item` under every cell its box [lo, hi] meets.
+  void Insert(const Vec2& lo, const Vec2& hi, uint32_t item) {
+    const int x0 = Cell(lo.x(), lo_.x(), scaleX_), x1 = Cell(hi.x(), lo_.x(), scaleX_);
+    const int y0 = Cell(lo.y(), lo_.y(), scaleY_), y1 = Cell(hi.y(), lo_.y(), scaleY_);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) cells_[static_cast<size_t>(y) * side_ + x].push_back(item);
+  }
+  // Whether `test` holds for an item filed under a cell that the box [lo, hi] meets (an item
+  // may be tested more than once).
+  template <class Test>
+  bool Any(const Vec2& lo, const Vec2& hi, Test&& test) const {
+    const int x0 = Cell(lo.x(), lo_.x(), scaleX_), x1 = Cell(hi.x(), lo_.x(), scaleX_);
+    const int y0 = Cell(lo.y(), lo_.y(), scaleY_), y1 = Cell(hi.y(), lo_.y(), scaleY_);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        for (uint32_t item : cells_[static_cast<size_t>(y) * side_ + x])
+          if (test(item)) return true;
+    return false;
+  }
+
+ private:
+  static constexpr int kMaxSide = 512;
+  int Cell(double v, double lo, double scale) const {
+    return std::clamp(static_cast<int>(std::floor((v - lo) * scale)), 0, side_ - 1);
+  }
+  Vec2 lo_;
+  int side_ = 1;
+  double scaleX_ = 0, scaleY_ = 0;
+  std::vector<std::vector<uint32_t>> cells_;
+};
 
 // Splices hole (clockwise) into ring (counter-clockwise) through a bridge from the hole's
-// rightmost vertex to the nearest ring vertex it can see.
+// rightmost vertex to the nearest ring vertex it can see: a bridge that leaves both vertices
+// into the region and properly crosses no edge of the ring, the hole or the holes still
+// pending (the first in ring order among equally near ones).
 void BridgeHole(std::vector<CapVertex>& ring, const std::vector<CapVertex>& hole,
                 const std::vector<std::vector<CapVertex>>& pending) {
   size_t mi = 0;
@@ -140,25 +179,71 @@ void BridgeHole(std::vector<CapVertex>& ring, const std::vector<CapVertex>& hole
       mi = i;
   const size_t hn = hole.size();
   const Vec2 m = hole[mi].p, mPrev = hole[(mi + hn - 1) % hn].p, mNext = hole[(mi + 1) % hn].p;
-  size_t best = SIZE_MAX, nearest = 0;
-  double bestD = kInf, nearestD = kInf;
-  for (size_t i = 0, n = ring.size(); i < n; ++i) {
-    const Vec2& p = ring[i].p;
-    const double d = (p - m).squaredNorm();
-    if (d < nearestD) nearestD = d, nearest = i;
-    if (d >= bestD) continue;
-    if (p != m) {
-      if (!InCone(ring[(i + n - 1) % n].p, p, ring[(i + 1) % n].p, m - p)) continue;
-      if (!InCone(mPrev, m, mNext, p - m)) continue;
+
+  // The edges that may block a bridge: the ring's, the hole's and the pending holes'.
+  std::vector<std::pair<Vec2, Vec2>> edges;
+  Bounds2 box;
+  box.Extend(m);
+  auto addEdges = [&](const std::vector<CapVertex>& r) {
+    for (size_t i = 0, n = r.size(); i < n; ++i) {
+      edges.emplace_back(r[i].p, r[(i + 1) % n].p);
+      box.Extend(r[i].p);
     }
-    if (SegmentBlocked(m, p, ring) || SegmentBlocked(m, p, hole)) continue;
-    bool blocked = false;
-    for (const auto& h : pending)
-      if ((blocked = SegmentBlocked(m, p, h))) break;
-    if (blocked) continue;
-    bestD = d, best = i;
+  };
+  addEdges(ring);
+  addEdges(hole);
+  for (const auto& h : pending) addEdges(h);
+  auto crosses = [&](const Vec2& p, uint32_t k) {
+    const auto& [a, b] = edges[k];
+    if (a == m || a == p || b == m || b == p) return false;
+    return ProperlyCross(m, p, a, b);
+  };
+  // The nearest candidate is usually the bridge: the first few are checked against every
+  // edge, and a grid of the edges is built only when more are needed.
+  constexpr int kPlainChecks = 4;
+  int checks = 0;
+  std::optional<CapGrid> grid;
+  auto blocked = [&](const Vec2& p) {
+    if (++checks <= kPlainChecks) {
+      for (uint32_t k = 0; k < edges.size(); ++k)
+        if (crosses(p, k)) return true;
+      return false;
+    }
+    if (!grid) {
+      grid.emplace(box, edges.size());
+      for (uint32_t k = 0; k < edges.size(); ++k) {
+        const auto& [a, b] = edges[k];
+        grid->Insert(a.cwiseMin(b), a.cwiseMax(b), k);
+      }
+    }
+    return grid->Any(m.cwiseMin(p), m.cwiseMax(p), [&](uint32_t k) { return crosses(p, k); });
+  };
+
+  // Candidates by distance, then ring order, taken in growing batches (a partial sort each):
+  // the first whose bridge leaves both ends into the region unblocked is the bridge.
+  const size_t n = ring.size();
+  std::vector<std::pair<double, size_t>> byDistance(n);
+  for (size_t i = 0; i < n; ++i) byDistance[i] = {(ring[i].p - m).squaredNorm(), i};
+  size_t best = SIZE_MAX;
+  for (size_t done = 0, batch = 16; done < n && best == SIZE_MAX; done += batch, batch *= 2) {
+    const auto first = byDistance.begin() + static_cast<ptrdiff_t>(done);
+    const auto last = byDistance.begin() + static_cast<ptrdiff_t>(std::min(n, done + batch));
+    std::partial_sort(first, last, byDistance.end());
+    for (auto it = first; it != last; ++it) {
+      const size_t i = it->second;
+      const Vec2& p = ring[i].p;
+      if (p != m) {
+        if (!InCone(ring[(i + n - 1) % n].p, p, ring[(i + 1) % n].p, m - p)) continue;
+        if (!InCone(mPrev, m, mNext, p - m)) continue;
+      }
+      if (!blocked(p)) {
+        best = i;
+        break;
+      }
+    }
   }
-  if (best == SIZE_MAX) best = nearest;  // degenerate input: keep the mesh closed regardless
+  // Degenerate input with no visible vertex: the nearest keeps the mesh closed regardless.
+  if (best == SIZE_MAX) best = byDistance.front().second;
   std::vector<CapVertex> merged;
   merged.reserve(ring.size() + hn + 2);
   merged.insert(merged.end(), ring.begin(), ring.begin() + static_cast<ptrdiff_t>(best) + 1);
@@ -172,52 +257,87 @@ bool PointInTriangle(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& p)
   return Cross(b - a, p - a) >= 0 && Cross(c - b, p - b) >= 0 && Cross(a - c, p - c) >= 0;
 }
 
-// Ear clipping of a counter-clockwise, weakly simple ring; triangles counter-clockwise. It
-// walks on from each ear it cuts, so a ring of n vertices takes about n^2 steps.
-void EarClip(std::vector<CapVertex> ring, std::vector<std::array<uint32_t, 3>>& out) {
-  auto emit = [&](const CapVertex& a, const CapVertex& b, const CapVertex& c) {
-    if (a.id != b.id && b.id != c.id && a.id != c.id) out.push_back({a.id, b.id, c.id});
+// Ear clipping of a counter-clockwise, weakly simple ring; triangles counter-clockwise. The
+// ring is a linked list, and an ear's emptiness is asked of the reflex and flat vertices only
+// (a convex vertex inside a triangle of the ring implies a reflex one inside it), through a
+// grid: about n log n steps where the plain scan of every vertex took n^2.
+void EarClip(const std::vector<CapVertex>& ring, std::vector<std::array<uint32_t, 3>>& out) {
+  const size_t n0 = ring.size();
+  if (n0 < 3) return;
+  std::vector<uint32_t> prev(n0), next(n0);
+  for (size_t i = 0; i < n0; ++i)
+    prev[i] = static_cast<uint32_t>((i + n0 - 1) % n0),
+    next[i] = static_cast<uint32_t>((i + 1) % n0);
+  auto at = [&](uint32_t i) -> const Vec2& { return ring[i].p; };
+  auto corner = [&](uint32_t i) { return Cross(at(i) - at(prev[i]), at(next[i]) - at(i)); };
+  Bounds2 box;
+  for (const auto& v : ring) box.Extend(v.p);
+  std::vector<char> alive(n0, 1), reflex(n0, 0), filed(n0, 0);
+  size_t reflexCount = 0;
+  for (uint32_t i = 0; i < n0; ++i) reflexCount += !(corner(i) > 0);
+  CapGrid grid(box, reflexCount);
+  // Cutting an ear only narrows its neighbours' corners, but a forced cut (below) may not: a
+  // vertex that turns reflex is filed then.
+  auto classify = [&](uint32_t i) {
+    reflex[i] = !(corner(i) > 0);
+    if (reflex[i] && !filed[i]) grid.Insert(at(i), at(i), i), filed[i] = 1;
   };
-  auto cut = [&](size_t i) {
-    const size_t n = ring.size();
-    emit(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
-    ring.erase(ring.begin() + static_cast<ptrdiff_t>(i));
+  for (uint32_t i = 0; i < n0; ++i) classify(i);
+  auto isEmptyEar = [&](uint32_t i) {
+    const Vec2 &a = at(prev[i]), &b = at(i), &c = at(next[i]);
+    return !grid.Any(a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c), [&](uint32_t k) {
+      if (!alive[k] || !reflex[k]) return false;
+      const Vec2& p = at(k);
+      return p != a && p != b && p != c && PointInTriangle(a, b, c, p);
+    });
+  };
+  auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
+    if (ring[a].id != ring[b].id && ring[b].id != ring[c].id && ring[a].id != ring[c].id)
+      out.push_back({ring[a].id, ring[b].id, ring[c].id});
+  };
+  size_t count = n0;
+  uint32_t head = 0;  // the first vertex in ring order, where a walk round starts again
+  auto cut = [&](uint32_t i) {
+    const uint32_t a = prev[i], c = next[i];
+    emit(a, i, c);
+    alive[i] = 0, next[a] = c, prev[c] = a, --count;
+    if (head == i) head = c;
+    classify(a), classify(c);
   };
   // Pass 0 takes strictly convex ears with no other vertex in them; pass 1, after a whole
   // round without one, flat vertices (collinear or spikes); after that the most convex vertex
   // goes, so clipping always ends.
-  size_t i = 0, misses = 0;
+  uint32_t i = 0;
+  size_t misses = 0;
   int pass = 0;
-  while (ring.size() > 3) {
-    const size_t n = ring.size();
-    i %= n;
-    const Vec2 &a = ring[(i + n - 1) % n].p, &b = ring[i].p, &c = ring[(i + 1) % n].p;
-    const double cr = Cross(b - a, c - b);
-    bool ear = pass == 0 ? cr > 0 : cr == 0;
-    for (size_t k = 0; ear && pass == 0 && k < n; ++k) {
-      const Vec2& p = ring[k].p;
-      if (p != a && p != b && p != c && PointInTriangle(a, b, c, p)) ear = false;
-    }
+  while (count > 3) {
+    const double cr = corner(i);
+    const bool ear = pass == 0 ? cr > 0 && isEmptyEar(i) : cr == 0;
     if (ear) {
+      // Walk back one vertex, which may have become an ear (from the head: on from it).
+      const uint32_t back = i == head ? next[i] : prev[i];
       cut(i);
-      i = i == 0 ? 0 : i - 1;  // the previous vertex may have become an ear
+      i = back;
       misses = 0, pass = 0;
       continue;
     }
-    ++i;
-    if (++misses < n) continue;
+    i = next[i];
+    if (++misses < count) continue;
     misses = 0;
     if (++pass < 2) continue;
-    size_t best = 0;
+    uint32_t best = head;
     double bestCr = -kInf;
-    for (size_t k = 0; k < n; ++k) {
-      const double ck = Cross(ring[k].p - ring[(k + n - 1) % n].p, ring[(k + 1) % n].p - ring[k].p);
+    uint32_t k = head;
+    do {
+      const double ck = corner(k);
       if (ck > bestCr) bestCr = ck, best = k;
-    }
+      k = next[k];
+    } while (k != head);
+    if (i == best) i = next[i];
     cut(best);
     pass = 0;
   }
-  if (ring.size() == 3) emit(ring[0], ring[1], ring[2]);
+  emit(head, next[head], next[next[head]]);
 }
 
 // Triangles (counter-clockwise in the plane) of a sanitized set whose path k, vertex i has the
@@ -411,6 +531,11 @@ Bounds2 Polygons2::Bounds() const {
   for (const auto& p : paths)
     for (const Vec2& v : p) b.Extend(v);
   return b;
+}
+
+std::vector<std::array<uint32_t, 3>> TriangulatePolygons(
+    const Polygons2& polygons, const std::vector<std::vector<uint32_t>>& ids) {
+  return TriangulateCap(polygons, ids);
 }
 
 namespace {

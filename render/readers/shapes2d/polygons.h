@@ -5,6 +5,8 @@
 // (offset, text and import outlines).
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <vector>
 
 #include "primitives/polymesh.h"
@@ -68,6 +70,15 @@ PolyMesh OpenScadLinearExtrudeMesh(const Polygons2& profile, double height, bool
                                    const OpenScadResolution& res);
 PolyMesh OpenScadRotateExtrudeMesh(const Polygons2& profile, double angleDegrees,
                                    const OpenScadResolution& res);
+
+// Triangles (counter-clockwise in the plane, as vertex ids) covering a sanitized set on its own
+// vertices, path k's vertex i having the id ids[k][i]: the extrusions' caps. Each outline gets
+// its holes bridged in (rightmost hole first, each to the nearest ring vertex it sees) and the
+// ring so made is ear-clipped; both steps ask a grid for the edges and reflex vertices near
+// them, so a cap of n vertices takes about n log n (n = 5000: milliseconds). A triangle that
+// repeats an id (a bridge's or a touching vertex's) is dropped.
+std::vector<std::array<uint32_t, 3>> TriangulatePolygons(
+    const Polygons2& polygons, const std::vector<std::vector<uint32_t>>& ids);
 
 // The exact profile of a non-empty polygon set (even-odd over its paths, which for a sanitized
 // set is the set itself).
