@@ -184,12 +184,34 @@ bool LeafContainsImpl(const Data& d, uint32_t leaf, const Vec2& p) {
   }
   // Even-odd: the parity of the edges crossed by the ray from p towards +x (half-open in y).
   bool inside = false;
-  for (uint32_t i = 0; i < l.count; ++i) {
+  auto edge = [&](uint32_t i) {
     const ProfileElement& el = d.elements[l.first + i];
     const Vec2 &a = el.a, &b = el.b;
-    if ((a.y() > p.y()) == (b.y() > p.y())) continue;
+    if ((a.y() > p.y()) == (b.y() > p.y())) return;
     const double x = a.x() + (p.y() - a.y()) / (b.y() - a.y()) * (b.x() - a.x());
     if (x > p.x()) inside = !inside;
+  };
+  if (l.index.empty()) {
+    for (uint32_t i = 0; i < l.count; ++i) edge(i);
+    return inside;
+  }
+  // Many edges: only the edge index's nodes the ray towards +x can meet.
+  uint32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Data::EdgeNode& n = l.index[stack[--top]];
+    // A node whose edges all miss the ray's line, or all cross it left of p beyond the
+    // rounding of the crossing's x, changes no parity.
+    const double slack =
+        8 * kMachineEpsilon * std::max(std::abs(n.box.lo.x()), std::abs(n.box.hi.x()));
+    if (n.box.lo.y() > p.y() || n.box.hi.y() < p.y() || n.box.hi.x() + slack < p.x()) continue;
+    if (n.count > 0) {
+      for (uint32_t k = n.first; k < n.first + n.count; ++k) edge(l.order[k]);
+    } else {
+      stack[top++] = n.second;
+      stack[top++] = uint32_t(&n - l.index.data()) + 1;
+    }
   }
   return inside;
 }

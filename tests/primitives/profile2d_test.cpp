@@ -215,7 +215,8 @@ TEST(Profile2D, RandomLinesAgreeWithContains) {
 }
 
 // A polygon of many edges goes through its edge index: the crossings must be those of every
-// edge, computed here edge by edge (parity of sides, crossing by interpolation).
+// edge, computed here edge by edge (parity of sides, crossing by interpolation), and so must
+// Contains's parity.
 TEST(Profile2D, ManyEdgesGiveEveryCrossing) {
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -243,6 +244,19 @@ TEST(Profile2D, ManyEdgesGiveEveryCrossing) {
     p.Spans(o, d, 0, s);
     ASSERT_EQ(2 * s.size(), want.size()) << "line " << i << " " << s.ToString();
     for (size_t k = 0; k < want.size(); ++k) EXPECT_NEAR(s.BoundaryAt(k).t, want[k], 1e-12);
+    // Contains goes through the same index: the parity of every edge crossed towards +x,
+    // at a random point and at one on a vertex's row (where a pruned node's edge ends).
+    const Vec2& v = paths[0][static_cast<size_t>(i) % paths[0].size()];
+    for (const Vec2& q : {o, Vec2(o.x(), v.y()), Vec2(v.x() - 1e-9, v.y())}) {
+      bool in = false;
+      for (const auto& path : paths)
+        for (size_t k = 0; k < path.size(); ++k) {
+          const Vec2 &a = path[k], &b = path[(k + 1) % path.size()];
+          if ((a.y() > q.y()) == (b.y() > q.y())) continue;
+          if (a.x() + (q.y() - a.y()) / (b.y() - a.y()) * (b.x() - a.x()) > q.x()) in = !in;
+        }
+      ASSERT_EQ(p.Contains(q), in) << "line " << i << " point " << q.transpose();
+    }
   }
 }
 
