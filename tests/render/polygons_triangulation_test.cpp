@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "render/readers/shapes2d/polygons.h"
@@ -271,9 +272,43 @@ double ClipperArea(const ClipperLib::Paths& paths) {
   return a / (65536.0 * 65536.0);
 }
 
-// The triangles cover exactly `region`: counter-clockwise, areas summing to the region's, and
-// their union (Clipper on the exact grid integers, not cleaned) equal to the region, so that
-// none leaves it and, with the sum, none overlaps another.
+double TwiceArea(const std::array<uint32_t, 3>& t, const std::vector<Vec2>& points) {
+  return quadratic::Cross(points[t[1]] - points[t[0]], points[t[2]] - points[t[0]]);
+}
+
+// Whether two counter-clockwise triangles share interior points: no edge of either separates
+// them (exact on the 2^-16 grid: the products are exact doubles at these sizes).
+bool Overlap(const std::array<uint32_t, 3>& t, const std::array<uint32_t, 3>& u,
+             const std::vector<Vec2>& points) {
+  auto separates = [&](const std::array<uint32_t, 3>& a, const std::array<uint32_t, 3>& b) {
+    for (int e = 0; e < 3; ++e) {
+      const Vec2 &p = points[a[e]], &q = points[a[(e + 1) % 3]];
+      bool outside = true;
+      for (int k = 0; k < 3; ++k)
+        outside = outside && quadratic::Cross(q - p, points[b[k]] - p) <= 0;
+      if (outside) return true;
+    }
+    return false;
+  };
+  return !separates(t, u) && !separates(u, t);
+}
+
+// Whether the triangles are counter-clockwise and no two overlap (all pairs: small sets).
+bool ClockwiseOrOverlapping(const Triangles& tris, const std::vector<Vec2>& points) {
+  for (size_t i = 0; i < tris.size(); ++i) {
+    if (TwiceArea(tris[i], points) < 0) return true;
+    for (size_t j = i + 1; j < tris.size(); ++j)
+      if (TwiceArea(tris[i], points) > 0 && TwiceArea(tris[j], points) > 0 &&
+          Overlap(tris[i], tris[j], points))
+        return true;
+  }
+  return false;
+}
+
+// The triangles cover exactly `region`: counter-clockwise, areas summing to the region's, no two
+// overlapping (every pair checked exactly for a few hundred triangles; for more, their union
+// through Clipper on the exact grid integers has the sum's area), and their union equal to the
+// region (Clipper), so that none leaves it.
 void ExpectExactCover(const Polygons2& region, const Triangles& tris,
                       const std::vector<Vec2>& points) {
   const double area = RegionArea(region);
@@ -293,7 +328,10 @@ void ExpectExactCover(const Polygons2& region, const Triangles& tris,
   ClipperLib::Clipper c;
   c.AddPaths(pieces, ClipperLib::ptSubject, true);
   c.Execute(ClipperLib::ctUnion, united, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-  EXPECT_NEAR(ClipperArea(united), area, 1e-12 * area) << "triangles overlap or leave gaps";
+  if (tris.size() <= 400)
+    EXPECT_FALSE(ClockwiseOrOverlapping(tris, points)) << "triangles overlap";
+  else
+    EXPECT_NEAR(ClipperArea(united), area, 1e-12 * area) << "triangles overlap";
   c.Clear();
   c.AddPaths(united, ClipperLib::ptSubject, true);
   c.AddPaths(regionPaths, ClipperLib::ptClip, true);
@@ -402,11 +440,11 @@ TEST(CapTriangulation, PlatesWithHundredsOfHoles) {
 
 TEST(CapTriangulation, SameTrianglesAsTheQuadraticClipping) {
   // Random unions and differences of squares and polygonal discs on a coarse grid (outlines and
-  // holes touching at vertices and along edges): the same triangles, in the same order, as the
-  // reference.
+  // holes touching at vertices and along edges): an exact cover, and the same triangles, in the
+  // same order, as the reference.
   std::mt19937 rng(2026);
   std::uniform_int_distribution<int> cell(0, 12), size(1, 5), sides(3, 12);
-  int compared = 0, withHoles = 0;
+  int compared = 0, withHoles = 0, referenceWrong = 0;
   for (int trial = 0; trial < 200; ++trial) {
     std::vector<Polygons2> parts;
     for (int k = 0; k < 8; ++k) {
@@ -426,17 +464,21 @@ TEST(CapTriangulation, SameTrianglesAsTheQuadraticClipping) {
     std::vector<Vec2> points;
     const auto ids = SequentialIds(region, points);
     const Triangles fast = TriangulatePolygons(region, ids);
-    EXPECT_EQ(fast, quadratic::TriangulateCap(region, ids)) << "trial " << trial;
-    // The signed areas sum to the region's (the caps close the walls with the right volume).
-    // An exact cover is not asked here: on some of these touching configurations both
-    // versions alike leave a sliver of 2^-17 overlapping, or clip one clockwise triangle.
-    double sum = 0;
-    for (const auto& t : fast)
-      sum += 0.5 * quadratic::Cross(points[t[1]] - points[t[0]], points[t[2]] - points[t[0]]);
-    EXPECT_NEAR(sum, RegionArea(region), 1e-12 * RegionArea(region)) << "trial " << trial;
+    // Where the quadratic clipping covered the region right, the very same triangles.
+    const Triangles reference = quadratic::TriangulateCap(region, ids);
+    if (ClockwiseOrOverlapping(reference, points))
+      ++referenceWrong;
+    else
+      EXPECT_EQ(fast, reference) << "trial " << trial;
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    ExpectExactCover(region, fast, points);
     ++compared;
   }
   EXPECT_GT(compared, 150);
+  // One region with this seed (an outline pinched at a vertex into two loops) got overlapping
+  // and clockwise triangles from the quadratic clipping: the spike left of a clipped-off loop
+  // was an ear's corner there. Everywhere else the triangles are the same.
+  EXPECT_EQ(referenceWrong, 1);
   EXPECT_GT(withHoles, 20);
 }
 

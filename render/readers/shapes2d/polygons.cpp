@@ -283,8 +283,41 @@ void EarClip(const std::vector<CapVertex>& ring, std::vector<std::array<uint32_t
     if (reflex[i] && !filed[i]) grid.Insert(at(i), at(i), i), filed[i] = 1;
   };
   for (uint32_t i = 0; i < n0; ++i) classify(i);
+  // Vertices that share a point (a pinch of two loops, a bridge's ends): each one's next in a
+  // cycle of the vertices at its point (itself alone).
+  std::vector<uint32_t> twin(n0);
+  {
+    std::vector<uint32_t> byPoint(n0);
+    for (uint32_t k = 0; k < n0; ++k) byPoint[k] = twin[k] = k;
+    std::sort(byPoint.begin(), byPoint.end(), [&](uint32_t u, uint32_t v) {
+      return std::pair(at(u).x(), at(u).y()) < std::pair(at(v).x(), at(v).y());
+    });
+    for (size_t s = 0; s < n0;) {
+      size_t e = s + 1;
+      while (e < n0 && at(byPoint[e]) == at(byPoint[s])) ++e;
+      for (size_t k = s; k + 1 < e; ++k) twin[byPoint[k]] = byPoint[k + 1];
+      if (e - s > 1) twin[byPoint[e - 1]] = byPoint[s];
+      s = e;
+    }
+  }
+  // Whether an edge at another vertex on the point of the ear's corner `apex` (its other
+  // corners e0 then e1 counter-clockwise) turns into the ear: the ring then passes through the
+  // triangle, though no vertex lies strictly inside it.
+  auto entersAt = [&](uint32_t apex, uint32_t other0, uint32_t other1) {
+    const Vec2 &v = at(apex), e0 = at(other0) - v, e1 = at(other1) - v;
+    for (uint32_t k = twin[apex]; k != apex; k = twin[k]) {
+      if (!alive[k]) continue;
+      for (uint32_t w : {prev[k], next[k]}) {
+        const Vec2 d = at(w) - v;
+        if (Cross(e0, d) > 0 && Cross(d, e1) > 0) return true;
+      }
+    }
+    return false;
+  };
   auto isEmptyEar = [&](uint32_t i) {
-    const Vec2 &a = at(prev[i]), &b = at(i), &c = at(next[i]);
+    const uint32_t ia = prev[i], ic = next[i];
+    const Vec2 &a = at(ia), &b = at(i), &c = at(ic);
+    if (entersAt(i, ic, ia) || entersAt(ia, i, ic) || entersAt(ic, ia, i)) return false;
     return !grid.Any(a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c), [&](uint32_t k) {
       if (!alive[k] || !reflex[k]) return false;
       const Vec2& p = at(k);
@@ -312,7 +345,11 @@ void EarClip(const std::vector<CapVertex>& ring, std::vector<std::array<uint32_t
   int pass = 0;
   while (count > 3) {
     const double cr = corner(i);
-    const bool ear = pass == 0 ? cr > 0 && isEmptyEar(i) : cr == 0;
+    // A spike (both neighbours on one point: what is left of a loop clipped off at a pinch)
+    // goes at once, its zero-area triangle keeping the cap's edges paired; an ear across it
+    // would cover the pocket beside it.
+    const bool spike = at(prev[i]) == at(next[i]);
+    const bool ear = spike || (pass == 0 ? cr > 0 && isEmptyEar(i) : cr == 0);
     if (ear) {
       // Walk back one vertex, which may have become an ear (from the head: on from it).
       const uint32_t back = i == head ? next[i] : prev[i];
