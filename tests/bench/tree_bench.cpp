@@ -149,8 +149,8 @@ void RunPacketTree(benchmark::State& state, int64_t target, const NodePtr& root,
         shadows.Add(Ray{q, kLight - q}, TRange{0, 1});
       }
       hits += static_cast<uint64_t>(__builtin_popcount(found));
-      blocked += static_cast<uint64_t>(
-          __builtin_popcount(packets.Occluded(shadows, found, own, s, ps)));
+      blocked +=
+          static_cast<uint64_t>(__builtin_popcount(packets.Occluded(shadows, found, own, s, ps)));
     }
   }
   state.SetLabel(simd::DispatchedTargetName());
