@@ -26,6 +26,8 @@ import subprocess
 import sys
 import tempfile
 
+from bench_common import replace_marked_section
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 SCENES = ["open_mesh_1000", "open_mesh_16000"]
@@ -114,17 +116,7 @@ def main():
                 started.strftime("%Y-%m-%d %H:%M"), cpu_name(), os.cpu_count() or 0,
                 args.width, args.height, args.threads, args.runs, table, spread, args.runs,
                 args.threads) + MARKER_END + "\n")
-        text = ""
-        if os.path.exists(args.markdown):
-            with open(args.markdown) as f:
-                text = f.read()
-        a, b = text.find(MARKER_BEGIN), text.find(MARKER_END)
-        if a >= 0 and b > a:
-            text = text[:a] + section + text[b + len(MARKER_END) + 1:]
-        else:
-            text = text.rstrip("\n") + ("\n\n" if text else "") + section
-        with open(args.markdown, "w") as f:
-            f.write(text)
+        replace_marked_section(args.markdown, MARKER_BEGIN, MARKER_END, section)
     return 0
 
 

@@ -23,12 +23,13 @@ markers: an earlier section of this script's is replaced, the rest of the file i
 import argparse
 import datetime
 import os
-import platform
 import re
 import subprocess
 import sys
 import tempfile
 import time
+
+from bench_common import machine, replace_marked_section
 
 MARKER_BEGIN = "<!-- OpenSCAD examples run (run_openscad_examples.py) -->"
 MARKER_END = "<!-- end of OpenSCAD examples run -->"
@@ -62,20 +63,6 @@ def refusal_text(text):
             if key in l.lower():
                 return l
     return lines[-1] if lines else "(no message)"
-
-
-def machine():
-    model = platform.processor() or "unknown CPU"
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    return "%s, %d cores, %s %s" % (model, os.cpu_count() or 0, platform.system(),
-                                    platform.release())
 
 
 def version(cmd):
@@ -186,17 +173,7 @@ def main():
         repro = ("\nReproduce: `python3 tests/bench/run_openscad_examples.py --csgrt build/csgrt"
                  "%s --markdown FILE`.\n" % (" --openscad" if args.openscad else ""))
         section = MARKER_BEGIN + "\n" + head + report + "\n" + repro + MARKER_END + "\n"
-        old = ""
-        if os.path.exists(args.markdown):
-            with open(args.markdown) as f:
-                old = f.read()
-        a, b = old.find(MARKER_BEGIN), old.find(MARKER_END)
-        if a >= 0 and b > a:
-            new = old[:a] + section + old[b + len(MARKER_END):].lstrip("\n")
-        else:
-            new = old + ("\n" if old and not old.endswith("\n\n") else "") + section
-        with open(args.markdown, "w") as f:
-            f.write(new)
+        replace_marked_section(args.markdown, MARKER_BEGIN, MARKER_END, section)
     return 0
 
 

@@ -26,13 +26,14 @@ import argparse
 import datetime
 import json
 import os
-import platform
 import re
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+
+from bench_common import machine
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -73,27 +74,6 @@ def timed(cmd, env=None):
     m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr)
     rss = int(m.group(1)) / 1024.0 if m else float("nan")
     return wall, rss, p.stderr
-
-
-def machine():
-    model = platform.processor() or "unknown CPU"
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    mem = ""
-    try:
-        with open("/proc/meminfo") as f:
-            kb = int(f.readline().split()[1])
-            mem = ", %.0f GB RAM" % (kb / 1024 / 1024)
-    except (OSError, ValueError, IndexError):
-        pass
-    return "%s, %d cores%s, %s %s" % (model, os.cpu_count() or 0, mem, platform.system(),
-                                        platform.release())
 
 
 def version(cmd):
