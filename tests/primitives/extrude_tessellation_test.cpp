@@ -11,11 +11,13 @@
 #include "primitives/rotate_extrude.h"
 #include "primitives/tessellate.h"
 #include "primitives/test_meshes.h"
+#include "primitives/test_util.h"
 
 namespace csgrt {
 namespace {
 
 using testing::ClosedAndOriented;
+using testing::SurfaceDistanceAlong;
 using testing::Volume;
 
 const Bounds3 kClip(Vec3(-10, -10, -10), Vec3(10, 10, 10));
@@ -101,19 +103,6 @@ TEST(LinearExtrudeTessellation, StarsAndHolesAreExact) {
       for (const Vec3& v : t.mesh.vertices) EXPECT_TRUE(c.solid.Bounds().Contains(v));
     }
   }
-}
-
-// The distance from x to the true surface, measured along the mesh normal n both ways: the
-// nearest span end of the exact solid's spans along that line (a span end is a surface point,
-// so this bounds the distance from above along any line). The line is tilted a little off the
-// normal: a ray exactly along a cap's normal (horizontal up to 1e-17) meets a rotate_extrude
-// edge case of the exact spans that this test is not about.
-double SurfaceDistanceAlong(const Primitive& p, const Vec3& x, const Vec3& n) {
-  SpanList spans;
-  p.Spans(Ray{x, n.normalized() + Vec3(1e-3, 2e-3, 3e-3)}, TRange{-kInf, kInf}, 1, spans);
-  double best = kInf;
-  for (const Span& s : spans) best = std::min({best, std::abs(s.in.t), std::abs(s.out.t)});
-  return best;
 }
 
 // Points inside each triangle (its centroid and three more) within the deviation of the true

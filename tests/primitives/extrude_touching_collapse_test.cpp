@@ -12,11 +12,13 @@
 #include "primitives/profile/profile_rings.h"
 #include "primitives/tessellate.h"
 #include "primitives/test_meshes.h"
+#include "primitives/test_util.h"
 
 namespace csgrt {
 namespace {
 
 using testing::ClosedAndOriented;
+using testing::SurfaceDistanceAlong;
 using testing::Volume;
 
 const Bounds3 kClip(Vec3(-20, -20, -20), Vec3(20, 20, 20));
@@ -141,16 +143,6 @@ TEST(TouchingProfileRings, ExtrusionsAreClosedWithTheRegionsVolume) {
                            .norm();
     EXPECT_NEAR(Volume(tw.mesh), volume, tw.deviation * surface);
   }
-}
-
-// The distance from x to the true surface along the line through x in direction n (tilted a
-// little), as the span end nearest to x.
-double SurfaceDistanceAlong(const Primitive& p, const Vec3& x, const Vec3& n) {
-  SpanList spans;
-  p.Spans(Ray{x, n.normalized() + Vec3(1e-3, 2e-3, 3e-3)}, TRange{-kInf, kInf}, 1, spans);
-  double best = kInf;
-  for (const Span& s : spans) best = std::min({best, std::abs(s.in.t), std::abs(s.out.t)});
-  return best;
 }
 
 TEST(LinearExtrudeTessellation, ACollapsedTopClosesTheWalls) {

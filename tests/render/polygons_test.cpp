@@ -19,12 +19,15 @@
 #include <vector>
 
 #include "primitives/mesh.h"
+#include "render/random_regions.h"
 #include "render/readers/shapes2d/polygons.h"
 
 namespace csgrt {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::RandomTouchingRegion;
+using testing::SquareRegion;
 
 // ---- Helpers ----------------------------------------------------------------------------------
 
@@ -264,10 +267,6 @@ void Compare2D(const Polygons2& p, const std::string& scad) {
 
 const OpenScadResolution kDefault{};
 
-Polygons2 Sq(double x0, double y0, double s) {
-  return SanitizePaths({Square(x0, y0, s)}, FillRule::kEvenOdd);
-}
-
 // ---- Polygon sets -----------------------------------------------------------------------------
 
 TEST(Polygons, SanitizeQuantizesToOpenScadsGrid) {
@@ -321,7 +320,7 @@ TEST(Polygons, FillRulesOnOverlappingAndSelfIntersectingPaths) {
 }
 
 TEST(Polygons, BooleansAsOpenScad) {
-  const Polygons2 a = Sq(0, 0, 10), b = Sq(2, 2, 3), c = Sq(8, 8, 4);
+  const Polygons2 a = SquareRegion(0, 0, 10), b = SquareRegion(2, 2, 3), c = SquareRegion(8, 8, 4);
   const Polygons2 d = CombinePolygons(PolygonOp::kDifference, {a, b});
   EXPECT_DOUBLE_EQ(Area(d), 91);
   EXPECT_EQ(VertexCount(d), 8u);
@@ -329,7 +328,7 @@ TEST(Polygons, BooleansAsOpenScad) {
   const Polygons2 u = CombinePolygons(PolygonOp::kUnion, {a, c});
   EXPECT_DOUBLE_EQ(Area(u), 100 + 16 - 4);
   Compare2D(u, "union() { square(10); translate([8,8]) square(4); }");
-  const Polygons2 i = CombinePolygons(PolygonOp::kIntersection, {a, c, Sq(9, 0, 10)});
+  const Polygons2 i = CombinePolygons(PolygonOp::kIntersection, {a, c, SquareRegion(9, 0, 10)});
   EXPECT_DOUBLE_EQ(Area(i), 1 * 2);
   // Empty operands: the set algebra (intersection with nothing is nothing).
   EXPECT_TRUE(CombinePolygons(PolygonOp::kIntersection, {a, Polygons2{}}).paths.empty());
@@ -340,7 +339,7 @@ TEST(Polygons, BooleansAsOpenScad) {
 }
 
 TEST(Polygons, OffsetRoundMiterChamfer) {
-  const Polygons2 s = Sq(0, 0, 4);
+  const Polygons2 s = SquareRegion(0, 0, 4);
   OpenScadResolution fn8;
   fn8.fn = 8;
   // 8 steps per turn: two 45-degree steps per corner, so each corner adds two triangles of
@@ -378,7 +377,8 @@ TEST(Polygons, OffsetRoundMiterChamfer) {
 }
 
 TEST(Polygons, TransformMirrorsKeepOrientation) {
-  const Polygons2 d = CombinePolygons(PolygonOp::kDifference, {Sq(0, 0, 10), Sq(2, 2, 3)});
+  const Polygons2 d =
+      CombinePolygons(PolygonOp::kDifference, {SquareRegion(0, 0, 10), SquareRegion(2, 2, 3)});
   Mat2 mirror;
   mirror << -1, 0, 0, 2;
   const Polygons2 t = TransformPolygons(d, mirror, Vec2(1, 1));
@@ -434,7 +434,8 @@ TEST(Polygons, PolygonPathsStarsAndMirrorsAsOpenScad) {
   for (const Vec2& v : star) printed.emplace_back(std::stod(Fmt(v.x())), std::stod(Fmt(v.y())));
   Compare2D(SanitizePaths({printed}, FillRule::kEvenOdd), "polygon([" + pts + "]);");
   // A mirror is sanitized again.
-  const Polygons2 d = CombinePolygons(PolygonOp::kDifference, {Sq(0, 0, 4), Sq(1, 1, 1)});
+  const Polygons2 d =
+      CombinePolygons(PolygonOp::kDifference, {SquareRegion(0, 0, 4), SquareRegion(1, 1, 1)});
   Mat2 mx;
   mx << -1, 0, 0, 1;
   const Polygons2 mir =
@@ -467,7 +468,8 @@ TEST(Polygons, OffsetOfACircleAtDefaultResolution) {
 // ---- linear_extrude ---------------------------------------------------------------------------
 
 TEST(LinearExtrude, PrismFrustumAndApexVolumes) {
-  const Polygons2 ring = CombinePolygons(PolygonOp::kDifference, {Sq(-5, -5, 10), Sq(-1, -2, 3)});
+  const Polygons2 ring =
+      CombinePolygons(PolygonOp::kDifference, {SquareRegion(-5, -5, 10), SquareRegion(-1, -2, 3)});
   const double a = Area(ring);
   const PolyMesh prism = OpenScadLinearExtrudeMesh(ring, 4, false, 0, 0, Vec2(1, 1), kDefault);
   ExpectSolid(prism);
@@ -486,7 +488,7 @@ TEST(LinearExtrude, PrismFrustumAndApexVolumes) {
 }
 
 TEST(LinearExtrude, TwistedSlicesMatchOpenScad) {
-  const Polygons2 s = Sq(0, 0, 5);
+  const Polygons2 s = SquareRegion(0, 0, 5);
   const PolyMesh m = OpenScadLinearExtrudeMesh(s, 10, false, 3, 90, Vec2(1, 1), kDefault);
   ExpectSolid(m);
   EXPECT_EQ(m.triangles.size(), 3u * 8 + 4);
@@ -503,7 +505,8 @@ TEST(LinearExtrude, TwistedSlicesMatchOpenScad) {
         "linear_extrude(height=10, twist=" + Fmt(t) + ", slices=1, center=true) square(5);",
         FlatInZ);
   // A hole's quads are split the other way round.
-  const Polygons2 h = CombinePolygons(PolygonOp::kDifference, {Sq(-3, -3, 6), Sq(-1, -1, 2)});
+  const Polygons2 h =
+      CombinePolygons(PolygonOp::kDifference, {SquareRegion(-3, -3, 6), SquareRegion(-1, -1, 2)});
   CompareWithOpenScad(
       OpenScadLinearExtrudeMesh(h, 10, false, 2, 60, Vec2(1.5, 0.5), kDefault),
       "linear_extrude(height=10, twist=60, slices=2, scale=[1.5,0.5]) difference() {"
@@ -514,7 +517,7 @@ TEST(LinearExtrude, TwistedSlicesMatchOpenScad) {
 TEST(LinearExtrude, SlicesChosenAsOpenScad) {
   // Without `slices`: OpenSCAD 2021's helix, conical helix and diagonal rules. The counts
   // (walls = 8 per slice for a square) were read from openscad: 8, 7, 2, 6 and 7 (apex).
-  const Polygons2 s = Sq(0, 0, 5);
+  const Polygons2 s = SquareRegion(0, 0, 5);
   auto slicesOf = [](const PolyMesh& m, size_t edges, bool apex) {
     return apex ? (m.triangles.size() - 2 + edges) / (2 * edges)
                 : (m.triangles.size() - 4) / (2 * edges);
@@ -546,7 +549,8 @@ TEST(LinearExtrude, SlicesChosenAsOpenScad) {
   CompareWithOpenScad(
       wedge, "linear_extrude(height=10, slices=2, twist=30, scale=[0,1]) square(5);", FlatInZ);
   // Tops flattened to segments by one zero scale, with a hole, both twist directions.
-  const Polygons2 holed = CombinePolygons(PolygonOp::kDifference, {Sq(-3, -3, 6), Sq(-1, -1.5, 2)});
+  const Polygons2 holed =
+      CombinePolygons(PolygonOp::kDifference, {SquareRegion(-3, -3, 6), SquareRegion(-1, -1.5, 2)});
   const std::vector<std::pair<std::string, Vec2>> scales = {
       {"[0,1]", Vec2(0, 1)}, {"[1,0]", Vec2(1, 0)}, {"[0,0.5]", Vec2(0, 0.5)}};
   for (const auto& [text, scale] : scales)
@@ -617,7 +621,8 @@ TEST(RotateExtrude, PartialTurnsAndTheNegativeSide) {
   CompareWithOpenScad(np, "rotate_extrude(angle=120, $fn=7) translate([-4,0]) square([1,2]);",
                       InAxialPlane);
   // A ring with a hole: the caps bridge it.
-  const Polygons2 holed = CombinePolygons(PolygonOp::kDifference, {Sq(2, -2, 4), Sq(3, -1, 2)});
+  const Polygons2 holed =
+      CombinePolygons(PolygonOp::kDifference, {SquareRegion(2, -2, 4), SquareRegion(3, -1, 2)});
   const PolyMesh full = OpenScadRotateExtrudeMesh(holed, 360, fn7);
   ExpectSolid(full);
   EXPECT_NEAR(Volume(full), 7 * std::sin(2 * M_PI / 7) * (16 * 4 - 4 * 4), 1e-9);
@@ -668,11 +673,11 @@ TEST(RotateExtrude, AProfileTouchingTheAxis) {
 TEST(Caps, ManyHolesAndNestedIslands) {
   // A 10x10 plate with nine holes, one of them holding an island: the cap triangulation must
   // cover exactly the region (volume = area * height) and keep the mesh closed.
-  std::vector<Polygons2> ops = {Sq(0, 0, 10)};
+  std::vector<Polygons2> ops = {SquareRegion(0, 0, 10)};
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) ops.push_back(Sq(1 + 3 * i, 1 + 3 * j, 2));
+    for (int j = 0; j < 3; ++j) ops.push_back(SquareRegion(1 + 3 * i, 1 + 3 * j, 2));
   Polygons2 plate = CombinePolygons(PolygonOp::kDifference, ops);
-  plate = CombinePolygons(PolygonOp::kUnion, {plate, Sq(4.5, 4.5, 1)});
+  plate = CombinePolygons(PolygonOp::kUnion, {plate, SquareRegion(4.5, 4.5, 1)});
   EXPECT_DOUBLE_EQ(Area(plate), 100 - 36 + 1);
   const PolyMesh m = OpenScadLinearExtrudeMesh(plate, 2, false, 0, 0, Vec2(1, 1), kDefault);
   ExpectSolid(m);
@@ -680,9 +685,10 @@ TEST(Caps, ManyHolesAndNestedIslands) {
   // An offset ring (round, many vertices) twisted.
   OpenScadResolution fn30;
   fn30.fn = 30;
-  const Polygons2 r = CombinePolygons(
-      PolygonOp::kDifference, {OffsetPolygons(Sq(-2, -2, 4), OffsetJoin::kRound, 2, fn30),
-                               OffsetPolygons(Sq(-1, -1, 2), OffsetJoin::kRound, 0.5, fn30)});
+  const Polygons2 r =
+      CombinePolygons(PolygonOp::kDifference,
+                      {OffsetPolygons(SquareRegion(-2, -2, 4), OffsetJoin::kRound, 2, fn30),
+                       OffsetPolygons(SquareRegion(-1, -1, 2), OffsetJoin::kRound, 0.5, fn30)});
   const PolyMesh t = OpenScadLinearExtrudeMesh(r, 5, false, 0, 45, Vec2(1, 1), fn30);
   ExpectSolid(t);
   // A large ring with many holes (a text-sized cap): closed, exact volume, and quick.
@@ -691,11 +697,11 @@ TEST(Caps, ManyHolesAndNestedIslands) {
     big.emplace_back(50 * std::cos(2 * M_PI * i / 2000), 50 * std::sin(2 * M_PI * i / 2000));
   std::vector<Polygons2> parts = {SanitizePaths({big}, FillRule::kEvenOdd)};
   for (int i = -3; i <= 3; ++i)
-    for (int j = -3; j <= 3; ++j) parts.push_back(Sq(i * 10 - 2, j * 10 - 2, 4));
+    for (int j = -3; j <= 3; ++j) parts.push_back(SquareRegion(i * 10 - 2, j * 10 - 2, 4));
   const Polygons2 sieve = CombinePolygons(PolygonOp::kDifference, parts);
   // Slices without twist or scale are still slices (openscad: 8 walls per slice here).
   const PolyMesh four =
-      OpenScadLinearExtrudeMesh(Sq(0, 0, 5), 10, true, 4, 0, Vec2(1, 1), kDefault);
+      OpenScadLinearExtrudeMesh(SquareRegion(0, 0, 5), 10, true, 4, 0, Vec2(1, 1), kDefault);
   ExpectSolid(four);
   EXPECT_EQ(four.triangles.size(), 4u * 8 + 4);
   CompareWithOpenScad(four, "linear_extrude(height=10, slices=4, center=true) square(5);", FlatInZ);
@@ -721,9 +727,10 @@ TEST(Caps, RandomRegionsCloseWithTheirArea) {
   // a vertex, two holes meeting at a corner.
   const Polygons2 touchingHole = SanitizePaths({{{0, 2}, {2, 1}, {2, 3}}}, FillRule::kEvenOdd);
   const std::vector<Polygons2> fixed = {
-      CombinePolygons(PolygonOp::kUnion, {Sq(0, 0, 2), Sq(2, 2, 2)}),
-      CombinePolygons(PolygonOp::kDifference, {Sq(0, 0, 4), touchingHole}),
-      CombinePolygons(PolygonOp::kDifference, {Sq(0, 0, 6), Sq(1, 1, 2), Sq(3, 3, 2)})};
+      CombinePolygons(PolygonOp::kUnion, {SquareRegion(0, 0, 2), SquareRegion(2, 2, 2)}),
+      CombinePolygons(PolygonOp::kDifference, {SquareRegion(0, 0, 4), touchingHole}),
+      CombinePolygons(PolygonOp::kDifference,
+                      {SquareRegion(0, 0, 6), SquareRegion(1, 1, 2), SquareRegion(3, 3, 2)})};
   for (const Polygons2& region : fixed) {
     const PolyMesh m = OpenScadLinearExtrudeMesh(region, 2, false, 0, 0, Vec2(1, 1), kDefault);
     ExpectSolid(m);
@@ -731,23 +738,7 @@ TEST(Caps, RandomRegionsCloseWithTheirArea) {
   }
   int withHoles = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    std::vector<Polygons2> parts;
-    for (int k = 0; k < 8; ++k) {
-      const double x = cell(rng), y = cell(rng), r = size(rng);
-      if (k % 2) {
-        parts.push_back(Sq(x, y, r));
-      } else {
-        std::vector<Vec2> disc;
-        const int n = sides(rng);
-        for (int i = 0; i < n; ++i)
-          disc.emplace_back(x + r * std::cos(2 * M_PI * i / n), y + r * std::sin(2 * M_PI * i / n));
-        parts.push_back(SanitizePaths({disc}, FillRule::kEvenOdd));
-      }
-    }
-    Polygons2 region = CombinePolygons(PolygonOp::kUnion, {parts[0], parts[1], parts[2], parts[3]});
-    region = CombinePolygons(PolygonOp::kDifference, {region, parts[4], parts[5]});
-    region = CombinePolygons(PolygonOp::kUnion, {region, parts[6]});
-    region = CombinePolygons(PolygonOp::kDifference, {region, parts[7]});
+    const Polygons2 region = RandomTouchingRegion(rng, cell, size, sides);
     if (region.paths.empty()) continue;
     for (const auto& path : region.paths)
       if (SignedAreaOf(path) < 0) {

@@ -17,11 +17,15 @@
 #include <string>
 #include <vector>
 
+#include "render/random_regions.h"
 #include "render/readers/shapes2d/polygons.h"
 
 namespace csgrt {
 namespace {
 
+using testing::DiscRegion;
+using testing::RandomTouchingRegion;
+using testing::SquareRegion;
 using Triangles = std::vector<std::array<uint32_t, 3>>;
 
 // ---- The quadratic reference (the triangulation as it was) ------------------------------------
@@ -349,22 +353,11 @@ Triangles Triangulate(const Polygons2& region, std::vector<Vec2>& points) {
   return TriangulatePolygons(region, SequentialIds(region, points));
 }
 
-Polygons2 Disc(double cx, double cy, double r, int n) {
-  std::vector<Vec2> ring;
-  for (int i = 0; i < n; ++i)
-    ring.emplace_back(cx + r * std::cos(2 * M_PI * i / n), cy + r * std::sin(2 * M_PI * i / n));
-  return SanitizePaths({ring}, FillRule::kEvenOdd);
-}
-
-Polygons2 Sq(double x, double y, double s) {
-  return SanitizePaths({{{x, y}, {x + s, y}, {x + s, y + s}, {x, y + s}}}, FillRule::kEvenOdd);
-}
-
 // ---- Tests ------------------------------------------------------------------------------------
 
 TEST(CapTriangulation, FiveThousandGonCircle) {
   // Radius 10^4: the chord's sagitta (0.002) survives OpenSCAD's 0.001 cleaning.
-  const Polygons2 circle = Disc(0, 0, 10000, 5000);
+  const Polygons2 circle = DiscRegion(0, 0, 10000, 5000);
   ASSERT_EQ(circle.paths.size(), 1u);
   ASSERT_GT(circle.paths[0].size(), 4900u);
   std::vector<Vec2> points;
@@ -416,20 +409,20 @@ TEST(CapTriangulation, CombsAndASpiralOfReflexVertices) {
 TEST(CapTriangulation, PlatesWithHundredsOfHoles) {
   // A 1000-gon disc with 400 square holes, and a plate whose 300 round holes (each a 24-gon)
   // hold islands: every hole is bridged in and the whole clipped as one ring per outline.
-  std::vector<Polygons2> parts = {Disc(0, 0, 120, 1000)};
+  std::vector<Polygons2> parts = {DiscRegion(0, 0, 120, 1000)};
   for (int i = -10; i < 10; ++i)
-    for (int j = -10; j < 10; ++j) parts.push_back(Sq(i * 8 + 2, j * 8 + 2, 4));
+    for (int j = -10; j < 10; ++j) parts.push_back(SquareRegion(i * 8 + 2, j * 8 + 2, 4));
   const Polygons2 sieve = CombinePolygons(PolygonOp::kDifference, parts);
   ASSERT_GT(sieve.paths.size(), 300u);
   std::vector<Vec2> points;
   Triangles tris = Triangulate(sieve, points);
   ExpectExactCover(sieve, tris, points);
 
-  std::vector<Polygons2> plate = {Sq(0, 0, 200)}, islands;
+  std::vector<Polygons2> plate = {SquareRegion(0, 0, 200)}, islands;
   for (int i = 0; i < 20; ++i)
     for (int j = 0; j < 15; ++j) {
-      plate.push_back(Disc(10 * i + 5, 13 * j + 6, 4, 24));
-      if ((i + j) % 3 == 0) islands.push_back(Disc(10 * i + 5, 13 * j + 6, 2, 12));
+      plate.push_back(DiscRegion(10 * i + 5, 13 * j + 6, 4, 24));
+      if ((i + j) % 3 == 0) islands.push_back(DiscRegion(10 * i + 5, 13 * j + 6, 2, 12));
     }
   Polygons2 region = CombinePolygons(PolygonOp::kDifference, plate);
   islands.insert(islands.begin(), region);
@@ -446,15 +439,7 @@ TEST(CapTriangulation, SameTrianglesAsTheQuadraticClipping) {
   std::uniform_int_distribution<int> cell(0, 12), size(1, 5), sides(3, 12);
   int compared = 0, withHoles = 0, referenceWrong = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    std::vector<Polygons2> parts;
-    for (int k = 0; k < 8; ++k) {
-      const double x = cell(rng), y = cell(rng), r = size(rng);
-      parts.push_back(k % 2 ? Sq(x, y, r) : Disc(x, y, r, sides(rng)));
-    }
-    Polygons2 region = CombinePolygons(PolygonOp::kUnion, {parts[0], parts[1], parts[2], parts[3]});
-    region = CombinePolygons(PolygonOp::kDifference, {region, parts[4], parts[5]});
-    region = CombinePolygons(PolygonOp::kUnion, {region, parts[6]});
-    region = CombinePolygons(PolygonOp::kDifference, {region, parts[7]});
+    const Polygons2 region = RandomTouchingRegion(rng, cell, size, sides);
     if (region.paths.empty()) continue;
     for (const auto& path : region.paths)
       if (quadratic::SignedArea(path) < 0) {
