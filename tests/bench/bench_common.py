@@ -1,7 +1,9 @@
-"""What the benchmark scripts beside this file share: the machine's description for a table's
-heading, and a Markdown file's section between two marker lines replaced (or appended)."""
+"""What the benchmark scripts beside this file share: the machine's description and the
+programs' versions for a table's heading, and a Markdown file's section between two marker
+lines replaced (or appended)."""
 import os
 import platform
+import subprocess
 
 
 def machine():
@@ -24,6 +26,19 @@ def machine():
         pass
     return "%s, %d cores%s, %s %s" % (model, os.cpu_count() or 0, mem, platform.system(),
                                         platform.release())
+
+
+def version(cmd):
+    """The first line cmd prints that is not blank and is not about a configuration file
+    (POV-Ray's --version starts with its configuration files' names), or 'unknown'."""
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        for line in p.stdout.splitlines():
+            if line.strip() and "configuration file" not in line:
+                return line.strip()
+    except OSError:
+        pass
+    return "unknown"
 
 
 def replace_marked_section(path, begin, end, section):

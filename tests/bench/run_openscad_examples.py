@@ -29,7 +29,7 @@ import sys
 import tempfile
 import time
 
-from bench_common import machine, replace_marked_section
+from bench_common import machine, replace_marked_section, version
 
 MARKER_BEGIN = "<!-- OpenSCAD examples run (run_openscad_examples.py) -->"
 MARKER_END = "<!-- end of OpenSCAD examples run -->"
@@ -63,17 +63,6 @@ def refusal_text(text):
             if key in l.lower():
                 return l
     return lines[-1] if lines else "(no message)"
-
-
-def version(cmd):
-    try:
-        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        for line in p.stdout.splitlines():
-            if line.strip():
-                return line.strip()
-    except OSError:
-        pass
-    return "unknown"
 
 
 def main():

@@ -33,7 +33,7 @@ import sys
 import tempfile
 import time
 
-from bench_common import machine
+from bench_common import machine, version
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -74,17 +74,6 @@ def timed(cmd, env=None):
     m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr)
     rss = int(m.group(1)) / 1024.0 if m else float("nan")
     return wall, rss, p.stderr
-
-
-def version(cmd):
-    try:
-        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        for line in p.stdout.splitlines():
-            if line.strip() and "configuration file" not in line:
-                return line.strip()
-    except OSError:
-        pass
-    return "unknown"
 
 
 def main():
